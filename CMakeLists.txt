@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.18)
+project(certigeo VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CERTIGEO_BUILD_TESTS "Build the test suite" ON)
+option(CERTIGEO_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+# No -march=native: Debian's OpenGV is built for baseline x86-64 and crashes when Eigen code
+# compiled with AVX is interposed across its .so boundary (see docs/dependencies.md).
+include(cmake/Warnings.cmake)
+if(CERTIGEO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(LAPACK REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(sdp)
+add_subdirectory(bnb)
+add_subdirectory(tools)
+
+if(CERTIGEO_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

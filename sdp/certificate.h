@@ -1,0 +1,33 @@
+// certigeo::sdp — certificate computation and checking, independent of the solver internals.
+//
+// Everything here is recomputed from the problem data and the returned (y, X, Z): nothing the
+// iteration loop computed is trusted.  The branch and bound prunes on safe_lower_bound only.
+#pragma once
+
+#include <string>
+
+#include "sdp/problem.h"
+#include "sdp/settings.h"
+#include "sdp/solution.h"
+
+namespace certigeo::sdp {
+
+/// Fills a Certificate from (problem, y, X).  Z is recomputed as sum y_i A_i - A0.
+/// `y_bound` is Settings::y_bound (0 = unknown).
+Certificate ComputeCertificate(const ConicProblem& problem, const Eigen::VectorXd& y,
+                               const BlockMatrix& X, double y_bound);
+
+/// Residual of the infeasibility ray in `solution` (recomputed from the data):
+///   PrimalInfeasible: ||A(X)||_2 / <A0, X>, +inf unless X is in K and <A0, X> > 0;
+///   DualInfeasible:   dist(sum y_i A_i, K) / (-c'y), +inf unless c'y < 0.
+/// Other statuses: +inf.
+double RayResidual(const ConicProblem& problem, const Solution& solution);
+
+/// Re-derives the certificate of `solution` and checks that its status is justified:
+/// Solved/AlmostSolved need gap and residuals within the matching tier of `settings`, X and Z
+/// in their cones to a tolerance, and safe_lower_bound <= primal_obj + slack; infeasibility
+/// statuses need a valid normalized ray.  Returns false and explains in *why otherwise.
+bool VerifyCertificate(const ConicProblem& problem, const Solution& solution,
+                       const Settings& settings, std::string* why);
+
+}  // namespace certigeo::sdp

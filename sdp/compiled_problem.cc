@@ -1,0 +1,137 @@
+#include "sdp/compiled_problem.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace certigeo::sdp::internal {
+
+namespace {
+
+double FroNorm(const std::vector<Entry>& upper, bool psd) {
+  double s = 0.0;
+  for (const auto& e : upper) s += (psd && e.row != e.col ? 2.0 : 1.0) * e.value * e.value;
+  return std::sqrt(s);
+}
+
+void Expand(BlockCoef* coef) {
+  coef->full.clear();
+  for (const auto& e : coef->upper) {
+    coef->full.push_back(e);
+    if (e.row != e.col) coef->full.push_back({e.col, e.row, e.value});
+  }
+  std::vector<int> cols;
+  for (const auto& e : coef->full) cols.push_back(e.col);
+  std::sort(cols.begin(), cols.end());
+  cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
+  coef->cols = std::move(cols);
+}
+
+// Chooses, per PSD block, which variables get the dense Schur path.  The entrywise formula costs
+// nnz_i * nnz_j per pair; the dense one costs ~2 n^2 |cols_j| once plus nnz_i per pair.
+void ChooseSchurPaths(CompiledBlock* block) {
+  const double n = block->cone.dim;
+  double total_nnz = 0.0;
+  for (const auto& coef : block->coefs) total_nnz += static_cast<double>(coef.full.size());
+  for (auto& coef : block->coefs) {
+    const double nnz = static_cast<double>(coef.full.size());
+    const double entrywise = nnz * total_nnz;
+    const double dense = 2.0 * n * n * static_cast<double>(coef.cols.size()) + total_nnz;
+    coef.dense_schur = dense < entrywise;
+  }
+}
+
+}  // namespace
+
+CompiledProblem Compile(const ConicProblem& problem) {
+  CompiledProblem cp;
+  cp.m = problem.num_vars();
+  cp.c = problem.c;
+  cp.c_norm = problem.c.norm();
+  cp.blocks.resize(problem.cones.size());
+  for (size_t k = 0; k < problem.cones.size(); ++k) {
+    const Cone& cone = problem.cones[k];
+    cp.blocks[k].cone = cone;
+    switch (cone.kind) {
+      case ConeKind::PSD: cp.degree += cone.dim; break;
+      case ConeKind::Nonnegative: cp.degree += cone.dim; break;
+      case ConeKind::SecondOrder: cp.degree += 1; break;
+      case ConeKind::Zero: cp.num_zero_rows += cone.dim; break;
+    }
+  }
+  for (const auto& part : problem.A0.parts) {
+    auto& block = cp.blocks[part.block];
+    block.a0 = part.entries;
+    block.a0_norm = FroNorm(part.entries, block.cone.kind == ConeKind::PSD);
+  }
+  double a0_sq = 0.0;
+  for (const auto& block : cp.blocks) a0_sq += block.a0_norm * block.a0_norm;
+  cp.a0_norm = std::sqrt(a0_sq);
+
+  for (int i = 0; i < cp.m; ++i) {
+    for (const auto& part : problem.A[i].parts) {
+      auto& block = cp.blocks[part.block];
+      BlockCoef coef;
+      coef.var = i;
+      coef.upper = part.entries;
+      coef.norm_fro = FroNorm(part.entries, block.cone.kind == ConeKind::PSD);
+      if (block.cone.kind == ConeKind::PSD) Expand(&coef);
+      block.coefs.push_back(std::move(coef));
+    }
+  }
+  for (auto& block : cp.blocks) {
+    if (block.cone.kind == ConeKind::PSD) {
+      ChooseSchurPaths(&block);
+    } else {
+      block.dense_coefs = Eigen::MatrixXd::Zero(block.cone.dim, block.coefs.size());
+      for (size_t j = 0; j < block.coefs.size(); ++j) {
+        for (const auto& e : block.coefs[j].upper) block.dense_coefs(e.row, j) = e.value;
+      }
+    }
+  }
+  return cp;
+}
+
+void ApplyAdjoint(const CompiledProblem& cp, const Eigen::VectorXd& y, BlockMatrix* out,
+                  bool subtract_a0) {
+  for (size_t k = 0; k < cp.blocks.size(); ++k) {
+    const auto& block = cp.blocks[k];
+    Eigen::MatrixXd& B = out->blocks[k];
+    B.setZero();
+    const bool psd = block.cone.kind == ConeKind::PSD;
+    auto add = [&](const std::vector<Entry>& entries, double alpha) {
+      for (const auto& e : entries) {
+        if (psd) {
+          B(e.row, e.col) += alpha * e.value;
+          if (e.row != e.col) B(e.col, e.row) += alpha * e.value;
+        } else {
+          B(e.row, 0) += alpha * e.value;
+        }
+      }
+    };
+    if (subtract_a0) add(block.a0, -1.0);
+    for (const auto& coef : block.coefs) add(coef.upper, y[coef.var]);
+  }
+}
+
+void ApplyForward(const CompiledProblem& cp, const BlockMatrix& D, Eigen::VectorXd* out) {
+  out->setZero(cp.m);
+  for (size_t k = 0; k < cp.blocks.size(); ++k) {
+    const auto& block = cp.blocks[k];
+    const Eigen::MatrixXd& B = D.blocks[k];
+    const bool psd = block.cone.kind == ConeKind::PSD;
+    for (const auto& coef : block.coefs) {
+      double s = 0.0;
+      for (const auto& e : coef.upper) {
+        if (psd) {
+          s += e.row == e.col ? e.value * B(e.row, e.row)
+                              : e.value * (B(e.row, e.col) + B(e.col, e.row));
+        } else {
+          s += e.value * B(e.row, 0);
+        }
+      }
+      (*out)[coef.var] += s;
+    }
+  }
+}
+
+}  // namespace certigeo::sdp::internal

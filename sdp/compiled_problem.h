@@ -1,0 +1,55 @@
+// certigeo::sdp (internal) — the problem rearranged for the interior-point loop.
+//
+// The user's ConicProblem is stored by variable (A_i as a list of blocks).  The Schur complement
+// and the residuals are computed block by block, so here every block keeps the list of variables
+// that touch it, with their entries expanded as the loop needs them.  Built once per Setup().
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sdp/problem.h"
+
+namespace certigeo::sdp::internal {
+
+/// A_i restricted to one block.  `full` lists both triangles of a PSD block (for the
+/// F3-style Schur formula); `upper` is the stored triangle.
+struct BlockCoef {
+  int var = 0;
+  std::vector<Entry> upper;
+  std::vector<Entry> full;
+  std::vector<int> cols;      ///< distinct column indices of `full` (PSD only)
+  double norm_fro = 0.0;
+  bool dense_schur = false;   ///< form X A_i Z^-1 densely instead of the entrywise formula
+};
+
+struct CompiledBlock {
+  Cone cone;
+  std::vector<BlockCoef> coefs;          ///< one per variable touching the block
+  std::vector<Entry> a0;                 ///< A0 restricted to this block (upper triangle)
+  double a0_norm = 0.0;
+  // Vector cones: coefs as a dense (dim x coefs.size()) matrix, column j = coefs[j].
+  Eigen::MatrixXd dense_coefs;
+};
+
+struct CompiledProblem {
+  int m = 0;
+  int degree = 0;                        ///< barrier degree: sum of PSD orders, LP dims, #SOC
+  std::vector<CompiledBlock> blocks;
+  Eigen::VectorXd c;
+  double c_norm = 0.0;
+  double a0_norm = 0.0;
+  int num_zero_rows = 0;                 ///< total dimension of Zero blocks
+};
+
+/// Builds the block-wise view; `problem` must be valid and normalized.
+CompiledProblem Compile(const ConicProblem& problem);
+
+/// out = sum_i y_i A_i (- A0 when subtract_a0), for every block (dense).
+void ApplyAdjoint(const CompiledProblem& cp, const Eigen::VectorXd& y, BlockMatrix* out,
+                  bool subtract_a0 = true);
+/// out_i = <A_i, D> for a dense block matrix D.
+void ApplyForward(const CompiledProblem& cp, const BlockMatrix& D, Eigen::VectorXd* out);
+
+}  // namespace certigeo::sdp::internal

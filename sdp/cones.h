@@ -1,0 +1,57 @@
+// certigeo::sdp (internal) — per-cone kernels of the interior-point method: step lengths,
+// Nesterov-Todd scaling of second-order cones, Jordan-algebra products.
+#pragma once
+
+#include <limits>
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+
+namespace certigeo::sdp::internal {
+
+constexpr double kInfStep = std::numeric_limits<double>::infinity();
+
+/// Largest alpha >= 0 with x + alpha d >= 0 (infinity when d >= 0).
+double MaxStepNonnegative(const Eigen::Ref<const Eigen::VectorXd>& x,
+                          const Eigen::Ref<const Eigen::VectorXd>& d);
+
+/// Largest alpha >= 0 with x + alpha d in the second-order cone; x must be interior.
+double MaxStepSecondOrder(const Eigen::Ref<const Eigen::VectorXd>& x,
+                          const Eigen::Ref<const Eigen::VectorXd>& d);
+
+/// Largest alpha >= 0 with X + alpha D PSD, from the lower Cholesky factor L of X (X = L L'):
+/// alpha = -1 / lambda_min(L^-1 D L^-T).  `work` (n x n) and `eig` are caller-owned scratch.
+double MaxStepPsd(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D, Eigen::MatrixXd* work,
+                  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>* eig);
+
+/// det(x) = x0^2 - |x1|^2 for the second-order cone.
+double SocDet(const Eigen::Ref<const Eigen::VectorXd>& x);
+
+/// Nesterov-Todd scaling of a second-order cone pair (x = X part, z = Z part), both interior:
+/// a symmetric W with W x = W^-1 z = lambda.  W = eta (2 w w' - J), J = diag(1, -1, ..., -1).
+struct SocScaling {
+  double eta = 1.0;
+  Eigen::VectorXd w;        ///< unit hyperbolic vector: w' J w = 1
+  Eigen::VectorXd lambda;   ///< scaled point
+};
+
+/// Fills *s (whose vectors are resized only if needed).  Returns false when x or z is not
+/// strictly inside the cone.
+bool ComputeSocScaling(const Eigen::Ref<const Eigen::VectorXd>& x,
+                       const Eigen::Ref<const Eigen::VectorXd>& z, SocScaling* s);
+/// out = W v.
+void SocApplyW(const SocScaling& s, const Eigen::Ref<const Eigen::VectorXd>& v,
+               Eigen::Ref<Eigen::VectorXd> out);
+/// out = W^-1 v.
+void SocApplyWinv(const SocScaling& s, const Eigen::Ref<const Eigen::VectorXd>& v,
+                  Eigen::Ref<Eigen::VectorXd> out);
+/// Dense W^-2 (dim x dim), the second-order-cone block of the Schur complement.
+void SocWinvSquared(const SocScaling& s, Eigen::MatrixXd* out);
+/// Jordan product a o b = (a'b, a0 b1 + b0 a1).
+void JordanProduct(const Eigen::Ref<const Eigen::VectorXd>& a,
+                   const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::Ref<Eigen::VectorXd> out);
+/// Solves lambda o u = v for u (lambda interior).
+void ArrowSolve(const Eigen::Ref<const Eigen::VectorXd>& lambda,
+                const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> u);
+
+}  // namespace certigeo::sdp::internal

@@ -1,0 +1,65 @@
+// certigeo::sdp (internal) — iterate, directions and workspaces of the interior-point method.
+// Everything is sized once in Allocate(); the iteration loop only writes into these buffers.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+
+#include "sdp/compiled_problem.h"
+#include "sdp/cones.h"
+
+namespace certigeo::sdp::internal {
+
+/// Per-block scaling data of the current iterate.
+struct BlockScaling {
+  Eigen::MatrixXd LX, LZ, Zinv;             // PSD: Cholesky factors, Z^-1
+  Eigen::VectorXd h;                        // Nonnegative: x / z
+  SocScaling soc;                           // SecondOrder: NT scaling
+  Eigen::MatrixXd H;                        // SecondOrder: W^-2
+  Eigen::MatrixXd work1, work2, work3;      // scratch
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
+  Eigen::MatrixXd sub, tmp;                 // Schur scratch for vector cones
+  Eigen::VectorXd v1, v2, v3;               // SOC scratch
+};
+
+struct IpmState {
+  Eigen::VectorXd y, dy, dy_aff;
+  BlockMatrix X, Z, dX, dZ, dX_aff, dZ_aff, Rz, G, T;
+  std::vector<BlockScaling> scaling;
+
+  Eigen::MatrixXd M;          // Schur complement (upper), factored in place
+  Eigen::VectorXd rb;         // c - A(X)
+  Eigen::VectorXd r1;         // right-hand side of the Schur system
+  Eigen::VectorXd tmp_m;
+
+  // Zero blocks: Bz (m x nz) maps the free X part into the equalities A(X) = c.
+  Eigen::MatrixXd Bz, MtBz, K;
+  Eigen::VectorXd r2, dxz, tmp_nz;
+  double rho = 1.0;
+  std::vector<int> zero_offset;   // per block: first row in the stacked zero rows, or -1
+
+  void Allocate(const CompiledProblem& cp);
+};
+
+/// Computes scalings of (X, Z), forms and factors the Schur system.  False on failure.
+bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s);
+
+/// Solves the Newton system for the right-hand side G already in s->G (dX = G - H(dZ)):
+/// writes dy, dX, dZ.  `dy`, `dX`, `dZ` may be the affine or the combined buffers.
+void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, BlockMatrix* dX,
+                 BlockMatrix* dZ);
+
+/// Fills s->G for the predictor (sigma_mu = 0, no second-order term) or the corrector.
+void FormComplementarityRhs(const CompiledProblem& cp, IpmState* s, double sigma_mu,
+                            bool corrector);
+
+/// Largest steps keeping X + a dX and Z + a dZ in the cones (capped at 1e30).
+void MaxSteps(const CompiledProblem& cp, IpmState* s, const BlockMatrix& dX, const BlockMatrix& dZ,
+              double* alpha_x, double* alpha_z);
+
+/// <X, Z> over the non-Zero blocks.
+double Complementarity(const CompiledProblem& cp, const BlockMatrix& X, const BlockMatrix& Z);
+
+}  // namespace certigeo::sdp::internal

@@ -1,0 +1,287 @@
+// Newton direction of the interior-point method: scalings, Schur system, per-cone directions.
+//
+// With dZ = A'(dy) + Rz and dX = G - H(dZ) on every non-Zero block, the equalities
+// A(X + dX) = c become  M dy - Bz dxz = A(G - H(Rz)) - rb,  Bz' dy = -Rz_zero,
+// with M = sum_k A_k H_k A_k'.  H is HKM on PSD blocks (H(D) = sym(X D Z^-1)), x/z on
+// Nonnegative blocks and W^-2 (Nesterov-Todd) on second-order cones.
+#include <algorithm>
+#include <cmath>
+
+#include "sdp/ipm_state.h"
+#include "sdp/schur.h"
+
+namespace certigeo::sdp::internal {
+
+void IpmState::Allocate(const CompiledProblem& cp) {
+  const int m = cp.m;
+  std::vector<Cone> cones;
+  for (const auto& b : cp.blocks) cones.push_back(b.cone);
+  for (BlockMatrix* bm : {&X, &Z, &dX, &dZ, &dX_aff, &dZ_aff, &Rz, &G, &T}) {
+    *bm = BlockMatrix::Zeros(cones);
+  }
+  y = dy = dy_aff = Eigen::VectorXd::Zero(m);
+  M = Eigen::MatrixXd::Zero(m, m);
+  rb = r1 = tmp_m = Eigen::VectorXd::Zero(m);
+  scaling.assign(cp.blocks.size(), BlockScaling());
+  zero_offset.assign(cp.blocks.size(), -1);
+  int nz = 0;
+  for (size_t k = 0; k < cp.blocks.size(); ++k) {
+    const auto& block = cp.blocks[k];
+    const int n = block.cone.dim;
+    auto& sc = scaling[k];
+    const Eigen::Index nc = static_cast<Eigen::Index>(block.coefs.size());
+    switch (block.cone.kind) {
+      case ConeKind::PSD:
+        sc.LX = sc.LZ = sc.Zinv = Eigen::MatrixXd::Zero(n, n);
+        sc.work1 = sc.work2 = sc.work3 = Eigen::MatrixXd::Zero(n, n);
+        sc.eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(n);
+        break;
+      case ConeKind::Nonnegative:
+        sc.h = Eigen::VectorXd::Zero(n);
+        sc.sub = Eigen::MatrixXd::Zero(nc, nc);
+        sc.tmp = Eigen::MatrixXd::Zero(n, nc);
+        break;
+      case ConeKind::SecondOrder:
+        sc.soc.w = sc.soc.lambda = Eigen::VectorXd::Zero(n);
+        sc.H = Eigen::MatrixXd::Zero(n, n);
+        sc.sub = Eigen::MatrixXd::Zero(nc, nc);
+        sc.tmp = Eigen::MatrixXd::Zero(n, nc);
+        sc.v1 = sc.v2 = sc.v3 = Eigen::VectorXd::Zero(n);
+        break;
+      case ConeKind::Zero:
+        zero_offset[k] = nz;
+        nz += n;
+        break;
+    }
+  }
+  Bz = Eigen::MatrixXd::Zero(m, nz);
+  for (size_t k = 0; k < cp.blocks.size(); ++k) {
+    if (zero_offset[k] < 0) continue;
+    for (const auto& coef : cp.blocks[k].coefs) {
+      for (const auto& e : coef.upper) Bz(coef.var, zero_offset[k] + e.row) += e.value;
+    }
+  }
+  MtBz = Eigen::MatrixXd::Zero(m, nz);
+  K = Eigen::MatrixXd::Zero(nz, nz);
+  r2 = dxz = tmp_nz = Eigen::VectorXd::Zero(nz);
+}
+
+namespace {
+
+// sym(A B C) into out, A, C symmetric; work is scratch.  Used for H(D) = sym(X D Z^-1).
+void SymTripleProduct(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& C,
+                      Eigen::MatrixXd* work, Eigen::MatrixXd* out) {
+  work->noalias() = A * B;
+  out->noalias() = (*work) * C;
+  *work = out->transpose();
+  *out += *work;
+  *out *= 0.5;
+}
+
+bool CholeskyLower(const Eigen::MatrixXd& A, Eigen::MatrixXd* L) {
+  *L = A;
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(*L);
+  if (llt.info() != Eigen::Success) return false;
+  L->triangularView<Eigen::StrictlyUpper>().setZero();
+  return true;
+}
+
+// H(D) for one block into out (same shape as D).
+void ApplyH(const CompiledBlock& block, BlockScaling* sc, const Eigen::MatrixXd& X,
+            const Eigen::MatrixXd& D, Eigen::MatrixXd* out) {
+  switch (block.cone.kind) {
+    case ConeKind::PSD: SymTripleProduct(X, D, sc->Zinv, &sc->work3, out); break;
+    case ConeKind::Nonnegative: out->col(0) = sc->h.cwiseProduct(D.col(0)); break;
+    case ConeKind::SecondOrder: out->col(0).noalias() = sc->H * D.col(0); break;
+    case ConeKind::Zero: out->setZero(); break;
+  }
+}
+
+}  // namespace
+
+bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s) {
+  s->M.setZero();
+  for (size_t k = 0; k < cp.blocks.size(); ++k) {
+    const auto& block = cp.blocks[k];
+    auto& sc = s->scaling[k];
+    const Eigen::MatrixXd& X = s->X.blocks[k];
+    const Eigen::MatrixXd& Z = s->Z.blocks[k];
+    switch (block.cone.kind) {
+      case ConeKind::PSD: {
+        if (!CholeskyLower(X, &sc.LX) || !CholeskyLower(Z, &sc.LZ)) return false;
+        sc.Zinv.setIdentity();
+        sc.LZ.triangularView<Eigen::Lower>().solveInPlace(sc.Zinv);
+        sc.LZ.triangularView<Eigen::Lower>().transpose().solveInPlace(sc.Zinv);
+        AddPsdSchur(block, X, sc.Zinv, &s->M, &sc.work1, &sc.work2);
+        break;
+      }
+      case ConeKind::Nonnegative:
+        if ((X.array() <= 0.0).any() || (Z.array() <= 0.0).any()) return false;
+        sc.h = X.col(0).cwiseQuotient(Z.col(0));
+        AddDiagonalSchur(block, sc.h, &s->M, &sc.sub, &sc.tmp);
+        break;
+      case ConeKind::SecondOrder:
+        if (!ComputeSocScaling(X.col(0), Z.col(0), &sc.soc)) return false;
+        SocWinvSquared(sc.soc, &sc.H);
+        AddVectorSchur(block, sc.H, &s->M, &sc.sub, &sc.tmp);
+        break;
+      case ConeKind::Zero: break;
+    }
+  }
+  const Eigen::Index nz = s->Bz.cols();
+  if (nz > 0) {
+    // Augmented Lagrangian term keeps M + rho Bz Bz' definite when the cones leave some
+    // directions of y free; exact because Bz' dy is prescribed.
+    const double mscale = std::max(1e-8, s->M.diagonal().cwiseAbs().maxCoeff());
+    const double bscale = std::max(1e-12, s->Bz.rowwise().squaredNorm().maxCoeff());
+    s->rho = mscale / bscale;
+    s->M.triangularView<Eigen::Upper>() += s->rho * (s->Bz * s->Bz.transpose());
+  }
+  // Tiny relative regularization guards against round-off indefiniteness.
+  const double reg = 1e-14 * std::max(1.0, s->M.diagonal().cwiseAbs().maxCoeff());
+  s->M.diagonal().array() += reg;
+  if (!CholeskyUpper(&s->M)) return false;
+  if (nz > 0) {
+    s->MtBz = s->Bz;
+    CholeskySolveUpper(s->M, s->MtBz);
+    s->K.noalias() = s->Bz.transpose() * s->MtBz;
+    s->K.diagonal().array() += 1e-13 * std::max(1.0, s->K.diagonal().maxCoeff());
+    if (!CholeskyUpper(&s->K)) return false;
+  }
+  return true;
+}
+
+void FormComplementarityRhs(const CompiledProblem& cp, IpmState* s, double sigma_mu,
+                            bool corrector) {
+  for (size_t k = 0; k < cp.blocks.size(); ++k) {
+    const auto& block = cp.blocks[k];
+    auto& sc = s->scaling[k];
+    const Eigen::MatrixXd& X = s->X.blocks[k];
+    Eigen::MatrixXd& G = s->G.blocks[k];
+    switch (block.cone.kind) {
+      case ConeKind::PSD:
+        if (!corrector) {
+          G = -X;
+        } else {
+          // G = sym((sigma mu I - dXa dZa) Z^-1) - X
+          sc.work1.noalias() = s->dX_aff.blocks[k] * s->dZ_aff.blocks[k];
+          G.noalias() = -sc.work1 * sc.Zinv;
+          G.noalias() += sigma_mu * sc.Zinv;
+          sc.work1 = G.transpose();
+          G += sc.work1;
+          G *= 0.5;
+          G -= X;
+        }
+        break;
+      case ConeKind::Nonnegative: {
+        const Eigen::MatrixXd& Z = s->Z.blocks[k];
+        if (!corrector) {
+          G = -X;
+        } else {
+          G.col(0) = ((sigma_mu - s->dX_aff.blocks[k].col(0).array() *
+                                      s->dZ_aff.blocks[k].col(0).array()) /
+                      Z.col(0).array()).matrix() - X.col(0);
+        }
+        break;
+      }
+      case ConeKind::SecondOrder:
+        if (!corrector) {
+          G = -X;
+        } else {
+          // G = W^-1 Arw(lambda)^-1 (sigma mu e - lambda o lambda - (W dXa) o (W^-1 dZa))
+          SocApplyW(sc.soc, s->dX_aff.blocks[k].col(0), sc.v1);
+          SocApplyWinv(sc.soc, s->dZ_aff.blocks[k].col(0), sc.v2);
+          JordanProduct(sc.v1, sc.v2, sc.v3);
+          JordanProduct(sc.soc.lambda, sc.soc.lambda, sc.v1);
+          sc.v3 = -sc.v3 - sc.v1;
+          sc.v3[0] += sigma_mu;
+          ArrowSolve(sc.soc.lambda, sc.v3, sc.v2);
+          SocApplyWinv(sc.soc, sc.v2, G.col(0));
+        }
+        break;
+      case ConeKind::Zero: G.setZero(); break;
+    }
+  }
+}
+
+void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, BlockMatrix* dX,
+                 BlockMatrix* dZ) {
+  // T = G - H(Rz) on cone blocks; r1 = A(T) - rb.
+  for (size_t k = 0; k < cp.blocks.size(); ++k) {
+    const auto& block = cp.blocks[k];
+    if (block.cone.kind == ConeKind::Zero) {
+      s->T.blocks[k].setZero();
+      continue;
+    }
+    ApplyH(block, &s->scaling[k], s->X.blocks[k], s->Rz.blocks[k], &dX->blocks[k]);
+    s->T.blocks[k] = s->G.blocks[k] - dX->blocks[k];
+  }
+  ApplyForward(cp, s->T, &s->r1);
+  s->r1 -= s->rb;
+  const Eigen::Index nz = s->Bz.cols();
+  if (nz == 0) {
+    *dy = s->r1;
+    CholeskySolveUpper(s->M, *dy);
+  } else {
+    for (size_t k = 0; k < cp.blocks.size(); ++k) {
+      if (s->zero_offset[k] < 0) continue;
+      s->r2.segment(s->zero_offset[k], cp.blocks[k].cone.dim) = -s->Rz.blocks[k].col(0);
+    }
+    *dy = s->r1 + s->rho * (s->Bz * s->r2);
+    CholeskySolveUpper(s->M, *dy);                       // v = Mt^-1 (r1 + rho Bz r2)
+    s->dxz = s->r2 - s->Bz.transpose() * (*dy);
+    CholeskySolveUpper(s->K, s->dxz);                    // dxz = K^-1 (r2 - Bz' v)
+    dy->noalias() += s->MtBz * s->dxz;
+  }
+  // dZ = A'(dy) + Rz, dX = G - H(dZ).
+  ApplyAdjoint(cp, *dy, dZ, /*subtract_a0=*/false);
+  for (size_t k = 0; k < cp.blocks.size(); ++k) {
+    const auto& block = cp.blocks[k];
+    if (block.cone.kind == ConeKind::Zero) {
+      dZ->blocks[k].setZero();
+      dX->blocks[k].col(0) = s->dxz.segment(s->zero_offset[k], block.cone.dim);
+      continue;
+    }
+    dZ->blocks[k] += s->Rz.blocks[k];
+    ApplyH(block, &s->scaling[k], s->X.blocks[k], dZ->blocks[k], &s->T.blocks[k]);
+    dX->blocks[k] = s->G.blocks[k] - s->T.blocks[k];
+  }
+}
+
+void MaxSteps(const CompiledProblem& cp, IpmState* s, const BlockMatrix& dX, const BlockMatrix& dZ,
+              double* alpha_x, double* alpha_z) {
+  double ax = 1e30;
+  double az = 1e30;
+  for (size_t k = 0; k < cp.blocks.size(); ++k) {
+    const auto& block = cp.blocks[k];
+    auto& sc = s->scaling[k];
+    switch (block.cone.kind) {
+      case ConeKind::PSD:
+        ax = std::min(ax, MaxStepPsd(sc.LX, dX.blocks[k], &sc.work1, &sc.eig));
+        az = std::min(az, MaxStepPsd(sc.LZ, dZ.blocks[k], &sc.work1, &sc.eig));
+        break;
+      case ConeKind::Nonnegative:
+        ax = std::min(ax, MaxStepNonnegative(s->X.blocks[k].col(0), dX.blocks[k].col(0)));
+        az = std::min(az, MaxStepNonnegative(s->Z.blocks[k].col(0), dZ.blocks[k].col(0)));
+        break;
+      case ConeKind::SecondOrder:
+        ax = std::min(ax, MaxStepSecondOrder(s->X.blocks[k].col(0), dX.blocks[k].col(0)));
+        az = std::min(az, MaxStepSecondOrder(s->Z.blocks[k].col(0), dZ.blocks[k].col(0)));
+        break;
+      case ConeKind::Zero: break;
+    }
+  }
+  *alpha_x = ax;
+  *alpha_z = az;
+}
+
+double Complementarity(const CompiledProblem& cp, const BlockMatrix& X, const BlockMatrix& Z) {
+  double s = 0.0;
+  for (size_t k = 0; k < cp.blocks.size(); ++k) {
+    if (cp.blocks[k].cone.kind == ConeKind::Zero) continue;
+    s += X.blocks[k].cwiseProduct(Z.blocks[k]).sum();
+  }
+  return s;
+}
+
+}  // namespace certigeo::sdp::internal

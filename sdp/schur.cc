@@ -1,0 +1,126 @@
+#include "sdp/schur.h"
+
+#include <algorithm>
+
+extern "C" {
+void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info);
+void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a, const int* lda,
+             double* b, const int* ldb, int* info);
+}
+
+namespace certigeo::sdp::internal {
+
+namespace {
+
+void AddUpper(Eigen::MatrixXd* M, int i, int j, double v) {
+  if (i <= j) {
+    (*M)(i, j) += v;
+  } else {
+    (*M)(j, i) += v;
+  }
+}
+
+// G = X A Z^-1 for one coefficient matrix, using only the columns where A is nonzero.
+void FormDenseProduct(const BlockCoef& coef, const Eigen::MatrixXd& X, const Eigen::MatrixXd& Zinv,
+                      Eigen::MatrixXd* XA, Eigen::MatrixXd* G) {
+  const Eigen::Index n = X.rows();
+  for (int col : coef.cols) XA->col(col).setZero();
+  for (const auto& e : coef.full) XA->col(e.col) += e.value * X.col(e.row);
+  if (static_cast<Eigen::Index>(coef.cols.size()) * 4 >= n) {
+    for (Eigen::Index col = 0; col < n; ++col) {
+      if (!std::binary_search(coef.cols.begin(), coef.cols.end(), static_cast<int>(col))) {
+        XA->col(col).setZero();
+      }
+    }
+    G->noalias() = (*XA) * Zinv;
+  } else {
+    G->setZero();
+    for (int col : coef.cols) G->noalias() += XA->col(col) * Zinv.row(col);
+  }
+}
+
+double InnerFull(const BlockCoef& coef, const Eigen::MatrixXd& G) {
+  double s = 0.0;
+  for (const auto& e : coef.full) s += e.value * G(e.row, e.col);
+  return s;
+}
+
+}  // namespace
+
+void AddPsdSchur(const CompiledBlock& block, const Eigen::MatrixXd& X, const Eigen::MatrixXd& Zinv,
+                 Eigen::MatrixXd* M, Eigen::MatrixXd* work, Eigen::MatrixXd* work2) {
+  const auto& coefs = block.coefs;
+  const size_t nc = coefs.size();
+  for (size_t q = 0; q < nc; ++q) {
+    const BlockCoef& cq = coefs[q];
+    if (cq.dense_schur) {
+      FormDenseProduct(cq, X, Zinv, work, work2);
+      for (size_t p = 0; p < nc; ++p) {
+        if (coefs[p].dense_schur && p > q) continue;  // that pair is formed at p
+        AddUpper(M, coefs[p].var, cq.var, InnerFull(coefs[p], *work2));
+      }
+    } else {
+      // M_pq = sum_{(a,b,v) in A_p} sum_{(c,d,w) in A_q} v w X(a,c) Zinv(d,b)
+      for (size_t p = 0; p <= q; ++p) {
+        const BlockCoef& cp = coefs[p];
+        if (cp.dense_schur) continue;
+        double s = 0.0;
+        for (const auto& ep : cp.full) {
+          for (const auto& eq : cq.full) {
+            s += ep.value * eq.value * X(ep.row, eq.row) * Zinv(eq.col, ep.col);
+          }
+        }
+        AddUpper(M, cp.var, cq.var, s);
+      }
+    }
+  }
+}
+
+namespace {
+
+void ScatterUpper(const CompiledBlock& block, const Eigen::MatrixXd& sub, Eigen::MatrixXd* M) {
+  const size_t nc = block.coefs.size();
+  for (size_t q = 0; q < nc; ++q) {
+    for (size_t p = 0; p <= q; ++p) {
+      AddUpper(M, block.coefs[p].var, block.coefs[q].var,
+               sub(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(q)));
+    }
+  }
+}
+
+}  // namespace
+
+void AddVectorSchur(const CompiledBlock& block, const Eigen::MatrixXd& H, Eigen::MatrixXd* M,
+                    Eigen::MatrixXd* sub, Eigen::MatrixXd* tmp) {
+  tmp->noalias() = H * block.dense_coefs;
+  sub->noalias() = block.dense_coefs.transpose() * (*tmp);
+  ScatterUpper(block, *sub, M);
+}
+
+void AddDiagonalSchur(const CompiledBlock& block, const Eigen::VectorXd& h, Eigen::MatrixXd* M,
+                      Eigen::MatrixXd* sub, Eigen::MatrixXd* tmp) {
+  tmp->noalias() = h.asDiagonal() * block.dense_coefs;
+  sub->noalias() = block.dense_coefs.transpose() * (*tmp);
+  ScatterUpper(block, *sub, M);
+}
+
+bool CholeskyUpper(Eigen::MatrixXd* A) {
+  const int n = static_cast<int>(A->rows());
+  if (n == 0) return true;
+  int info = 0;
+  const char uplo = 'U';
+  dpotrf_(&uplo, &n, A->data(), &n, &info);
+  return info == 0;
+}
+
+void CholeskySolveUpper(const Eigen::MatrixXd& U, Eigen::Ref<Eigen::MatrixXd> b) {
+  const int n = static_cast<int>(U.rows());
+  if (n == 0) return;
+  const int nrhs = static_cast<int>(b.cols());
+  const int ldb = static_cast<int>(b.outerStride());
+  int info = 0;
+  const char uplo = 'U';
+  dpotrs_(&uplo, &n, &nrhs, U.data(), &n, b.data(), &ldb, &info);
+}
+
+}  // namespace certigeo::sdp::internal

@@ -1,0 +1,32 @@
+// certigeo::sdp (internal) — Schur complement assembly, M = sum_k A_k' H_k A_k, and its
+// Cholesky factorization (LAPACK, so large Schur systems run on the optimized BLAS).
+//
+// Only the upper triangle of M is written and read.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "sdp/compiled_problem.h"
+
+namespace certigeo::sdp::internal {
+
+/// Adds the HKM contribution of a PSD block: M_ij += <A_i, X A_j Z^-1>.
+/// `work` is n x n scratch.
+void AddPsdSchur(const CompiledBlock& block, const Eigen::MatrixXd& X, const Eigen::MatrixXd& Zinv,
+                 Eigen::MatrixXd* M, Eigen::MatrixXd* work, Eigen::MatrixXd* work2);
+
+/// Adds B' H B for a vector cone block, B = block.dense_coefs and H symmetric (dim x dim).
+/// `sub` is scratch.
+void AddVectorSchur(const CompiledBlock& block, const Eigen::MatrixXd& H, Eigen::MatrixXd* M,
+                    Eigen::MatrixXd* sub, Eigen::MatrixXd* tmp);
+
+/// Adds B' diag(h) B for a Nonnegative block.
+void AddDiagonalSchur(const CompiledBlock& block, const Eigen::VectorXd& h, Eigen::MatrixXd* M,
+                      Eigen::MatrixXd* sub, Eigen::MatrixXd* tmp);
+
+/// In-place Cholesky of the upper triangle of A (LAPACK dpotrf).  False if not positive definite.
+bool CholeskyUpper(Eigen::MatrixXd* A);
+/// Solves (U'U) x = b in place for a factor from CholeskyUpper; b may have several columns.
+void CholeskySolveUpper(const Eigen::MatrixXd& U, Eigen::Ref<Eigen::MatrixXd> b);
+
+}  // namespace certigeo::sdp::internal

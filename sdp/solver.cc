@@ -1,0 +1,336 @@
+// The interior-point loop: initial point, Mehrotra predictor-corrector, step control,
+// termination tiers, infeasibility ratio tests and the best-iterate fallback.
+#include "sdp/solver.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "sdp/certificate.h"
+#include "sdp/compiled_problem.h"
+#include "sdp/ipm_state.h"
+
+namespace certigeo::sdp {
+
+using internal::CompiledProblem;
+using internal::IpmState;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+double FroNorm(const CompiledProblem& cp, const BlockMatrix& B) {
+  double s = 0.0;
+  for (size_t k = 0; k < cp.blocks.size(); ++k) s += B.blocks[k].squaredNorm();
+  return std::sqrt(s);
+}
+
+// Measures of the current iterate used for termination, all relative.
+struct Measures {
+  double pobj = 0.0, dobj = 0.0, gap_rel = 0.0, pinf = 0.0, dinf = 0.0;
+  double merit() const { return std::max({gap_rel, pinf, dinf}); }
+};
+
+}  // namespace
+
+struct Solver::Impl {
+  const ConicProblem* problem = nullptr;
+  Settings settings;
+  CompiledProblem cp;
+  IpmState s;
+  // Best iterate seen, restored when the solve ends without meeting a tier.
+  Eigen::VectorXd best_y;
+  BlockMatrix best_X, best_Z;
+
+  void InitialPoint();
+  Measures Measure();
+  bool PrimalInfeasibleRay(const Measures& me, double* residual);
+  bool DualInfeasibleRay(const Measures& me, double* residual);
+  Solution Run();
+};
+
+void Solver::Impl::InitialPoint() {
+  // SDPT3-style scaled identities: large enough that the start is well centred for the data.
+  s.y.setZero();
+  for (size_t k = 0; k < cp.blocks.size(); ++k) {
+    const auto& block = cp.blocks[k];
+    const double n = block.cone.dim;
+    double max_ratio = 0.0;
+    double max_norm = block.a0_norm;
+    for (const auto& coef : block.coefs) {
+      max_ratio = std::max(max_ratio, (1.0 + std::abs(cp.c[coef.var])) / (1.0 + coef.norm_fro));
+      max_norm = std::max(max_norm, coef.norm_fro);
+    }
+    const double root = std::sqrt(n);
+    const double xi = std::max({10.0, root, n * max_ratio});
+    const double eta = std::max({10.0, root, max_norm});
+    Eigen::MatrixXd& X = s.X.blocks[k];
+    Eigen::MatrixXd& Z = s.Z.blocks[k];
+    X.setZero();
+    Z.setZero();
+    switch (block.cone.kind) {
+      case ConeKind::PSD:
+        X.diagonal().setConstant(xi);
+        Z.diagonal().setConstant(eta);
+        break;
+      case ConeKind::Nonnegative:
+        X.setConstant(xi);
+        Z.setConstant(eta);
+        break;
+      case ConeKind::SecondOrder:
+        X(0, 0) = xi;
+        Z(0, 0) = eta;
+        break;
+      case ConeKind::Zero: break;
+    }
+  }
+}
+
+Measures Solver::Impl::Measure() {
+  // Rz = A'y - A0 - Z (Z is zero on Zero blocks), rb = c - A(X).
+  internal::ApplyAdjoint(cp, s.y, &s.Rz);
+  for (size_t k = 0; k < cp.blocks.size(); ++k) s.Rz.blocks[k] -= s.Z.blocks[k];
+  internal::ApplyForward(cp, s.X, &s.rb);
+  s.rb = cp.c - s.rb;
+  Measures me;
+  me.pobj = cp.c.dot(s.y);
+  s.tmp_m.setZero();
+  // <A0, X> = <A'y - Z - Rz, X> would compound errors; evaluate it from the data instead.
+  double dobj = 0.0;
+  for (size_t k = 0; k < cp.blocks.size(); ++k) {
+    const auto& block = cp.blocks[k];
+    const Eigen::MatrixXd& X = s.X.blocks[k];
+    const bool psd = block.cone.kind == ConeKind::PSD;
+    for (const auto& e : block.a0) {
+      dobj += psd ? (e.row == e.col ? e.value * X(e.row, e.row) : 2.0 * e.value * X(e.row, e.col))
+                  : e.value * X(e.row, 0);
+    }
+  }
+  me.dobj = dobj;
+  me.gap_rel = std::abs(me.pobj - me.dobj) / (1.0 + std::abs(me.pobj) + std::abs(me.dobj));
+  me.pinf = FroNorm(cp, s.Rz) / (1.0 + cp.a0_norm);
+  me.dinf = s.rb.norm() / (1.0 + cp.c_norm);
+  return me;
+}
+
+bool Solver::Impl::PrimalInfeasibleRay(const Measures& me, double* residual) {
+  // (P) infeasible: X in K with A(X) = 0 and <A0, X> > 0.  Normalize the iterate by <A0, X>.
+  if (!(me.dobj > 0.0)) return false;
+  internal::ApplyForward(cp, s.X, &s.tmp_m);
+  *residual = s.tmp_m.norm() / me.dobj;
+  return *residual < settings.tol_infeas && FroNorm(cp, s.X) > 1e2;
+}
+
+bool Solver::Impl::DualInfeasibleRay(const Measures& me, double* residual) {
+  // (D) infeasible: y with A'(y) in K and c'y < 0.  A'(y) = Z + A0 + Rz; the ray residual is the
+  // part of A'(y)/(-c'y) that is not the cone element Z/(-c'y).
+  if (!(me.pobj < 0.0)) return false;
+  internal::ApplyAdjoint(cp, Eigen::VectorXd::Zero(cp.m), &s.T);  // T = -A0
+  double sq = 0.0;
+  for (size_t k = 0; k < cp.blocks.size(); ++k) sq += (s.Rz.blocks[k] - s.T.blocks[k]).squaredNorm();
+  *residual = std::sqrt(sq) / (-me.pobj);
+  return *residual < settings.tol_infeas && s.y.norm() > 1e2;
+}
+
+Solution Solver::Impl::Run() {
+  const auto start = Clock::now();
+  Solution sol;
+  InitialPoint();
+  best_y = s.y;
+  best_X = s.X;
+  best_Z = s.Z;
+  double best_merit = std::numeric_limits<double>::infinity();
+  int since_best = 0;
+  Status status = Status::MaxIterations;
+  std::string message = "iteration limit reached";
+  double gamma = settings.step_fraction;
+  int it = 0;
+  for (; it <= settings.max_iter; ++it) {
+    const Measures me = Measure();
+    if (settings.verbose) {
+      std::fprintf(stderr, "%3d  pobj % .9e  dobj % .9e  gap %.2e  pinf %.2e  dinf %.2e\n", it,
+                   me.pobj, me.dobj, me.gap_rel, me.pinf, me.dinf);
+    }
+    if (!std::isfinite(me.merit())) {
+      status = Status::NumericalError;
+      message = "non-finite iterate";
+      break;
+    }
+    if (me.merit() < 0.5 * best_merit || (me.merit() < best_merit && since_best == 0)) {
+      since_best = 0;
+    } else {
+      ++since_best;
+    }
+    if (me.merit() < best_merit) {
+      best_merit = me.merit();
+      best_y = s.y;
+      best_X = s.X;
+      best_Z = s.Z;
+    }
+    if (me.gap_rel < settings.tol_gap_rel && me.pinf < settings.tol_feas &&
+        me.dinf < settings.tol_feas) {
+      status = Status::Solved;
+      message = "converged";
+      break;
+    }
+    double ray = 0.0;
+    if (PrimalInfeasibleRay(me, &ray)) {
+      status = Status::PrimalInfeasible;
+      message = "primal infeasible (SDPA sense): ray X found";
+      break;
+    }
+    if (DualInfeasibleRay(me, &ray)) {
+      status = Status::DualInfeasible;
+      message = "dual infeasible (SDPA sense): ray y found";
+      break;
+    }
+    if (it == settings.max_iter) break;
+    if (settings.time_limit_s > 0.0 && Seconds(start) > settings.time_limit_s) {
+      status = Status::MaxTime;
+      message = "time limit reached";
+      break;
+    }
+    if (since_best >= settings.stall_iters) {
+      status = Status::NumericalError;
+      message = "no progress";
+      break;
+    }
+    if (FroNorm(cp, s.X) > settings.divergence || s.y.norm() > settings.divergence) {
+      status = Status::NumericalError;
+      message = "iterates diverged without an infeasibility certificate";
+      break;
+    }
+    if (!internal::FactorNewtonSystem(cp, &s)) {
+      status = Status::NumericalError;
+      message = "Schur complement not positive definite";
+      break;
+    }
+    // Predictor (affine scaling).
+    const double mu = internal::Complementarity(cp, s.X, s.Z) / std::max(1, cp.degree);
+    internal::FormComplementarityRhs(cp, &s, 0.0, false);
+    internal::SolveNewton(cp, &s, &s.dy_aff, &s.dX_aff, &s.dZ_aff);
+    double ax = 0.0, az = 0.0;
+    internal::MaxSteps(cp, &s, s.dX_aff, s.dZ_aff, &ax, &az);
+    ax = std::min(1.0, ax);
+    az = std::min(1.0, az);
+    double mu_aff = 0.0;
+    for (size_t k = 0; k < cp.blocks.size(); ++k) {
+      if (cp.blocks[k].cone.kind == ConeKind::Zero) continue;
+      mu_aff += (s.X.blocks[k] + ax * s.dX_aff.blocks[k])
+                    .cwiseProduct(s.Z.blocks[k] + az * s.dZ_aff.blocks[k])
+                    .sum();
+    }
+    mu_aff /= std::max(1, cp.degree);
+    const double expon = std::max(1.0, 3.0 * std::min(ax, az) * std::min(ax, az));
+    double sigma = std::pow(std::clamp(mu_aff / mu, 0.0, 1.0), expon);
+    if (cp.degree == 0) sigma = 0.0;
+    // Corrector.
+    internal::FormComplementarityRhs(cp, &s, sigma * mu, true);
+    internal::SolveNewton(cp, &s, &s.dy, &s.dX, &s.dZ);
+    internal::MaxSteps(cp, &s, s.dX, s.dZ, &ax, &az);
+    gamma = std::max(settings.step_fraction, 0.9 + 0.09 * std::min(ax, az));
+    gamma = std::min(gamma, 0.995);
+    const double step_x = std::min(1.0, gamma * ax);
+    const double step_z = std::min(1.0, gamma * az);
+    for (size_t k = 0; k < cp.blocks.size(); ++k) {
+      s.X.blocks[k] += step_x * s.dX.blocks[k];
+      s.Z.blocks[k] += step_z * s.dZ.blocks[k];
+    }
+    s.y += step_z * s.dy;
+    if (std::max(step_x, step_z) < 1e-10) {
+      status = Status::NumericalError;
+      message = "step length collapsed";
+      ++it;
+      break;
+    }
+  }
+  sol.iterations = std::min(it, settings.max_iter);
+  const bool infeasible =
+      status == Status::PrimalInfeasible || status == Status::DualInfeasible;
+  if (status != Status::Solved && !infeasible) {
+    // Fall back to the best iterate; it may meet the reduced tier.
+    s.y = best_y;
+    s.X = best_X;
+    s.Z = best_Z;
+    const Measures me = Measure();
+    if (me.gap_rel < settings.reduced_tol_gap_rel && me.pinf < settings.reduced_tol_feas &&
+        me.dinf < settings.reduced_tol_feas) {
+      message = "reduced tolerances met (" + message + ")";
+      status = Status::AlmostSolved;
+    }
+  }
+  sol.status = status;
+  sol.message = message;
+  sol.y = s.y;
+  sol.X = s.X;
+  sol.Z = s.Z;
+  sol.time.solve_s = Seconds(start);
+  sol.cert = ComputeCertificate(*problem, sol.y, sol.X, settings.y_bound);
+  if (infeasible) sol.cert.ray_residual = RayResidual(*problem, sol);
+  return sol;
+}
+
+Solver::Solver() : impl_(std::make_unique<Impl>()) {}
+Solver::~Solver() = default;
+Solver::Solver(Solver&&) noexcept = default;
+Solver& Solver::operator=(Solver&&) noexcept = default;
+
+bool Solver::Setup(const ConicProblem& problem, const Settings& settings, std::string* why) {
+  const auto start = Clock::now();
+  if (!settings.Validate(why) || !problem.Validate(why)) return false;
+  impl_->problem = &problem;
+  impl_->settings = settings;
+  impl_->cp = internal::Compile(problem);
+  impl_->s.Allocate(impl_->cp);
+  (void)Seconds(start);
+  return true;
+}
+
+Solution Solver::Solve() {
+  if (!impl_->problem) {
+    Solution sol;
+    sol.status = Status::InvalidInput;
+    sol.message = "Solve() called before a successful Setup()";
+    return sol;
+  }
+  return impl_->Run();
+}
+
+Solution Solve(const ConicProblem& problem, const Settings& settings) {
+  const auto start = Clock::now();
+  Solver solver;
+  std::string why;
+  ConicProblem normalized = problem;
+  normalized.Normalize();
+  if (!solver.Setup(normalized, settings, &why)) {
+    Solution sol;
+    sol.status = Status::InvalidInput;
+    sol.message = why;
+    return sol;
+  }
+  const double setup_s = Seconds(start);
+  Solution sol = solver.Solve();
+  sol.time.setup_s = setup_s;
+  return sol;
+}
+
+const char* ToString(Status s) {
+  switch (s) {
+    case Status::Solved: return "solved";
+    case Status::AlmostSolved: return "almost_solved";
+    case Status::PrimalInfeasible: return "primal_infeasible";
+    case Status::DualInfeasible: return "dual_infeasible";
+    case Status::MaxIterations: return "max_iterations";
+    case Status::MaxTime: return "max_time";
+    case Status::NumericalError: return "numerical_error";
+    case Status::InvalidInput: return "invalid_input";
+  }
+  return "?";
+}
+
+}  // namespace certigeo::sdp

@@ -1,0 +1,17 @@
+# One gtest executable per folder; every *_test.cc in it is part of that executable.
+function(certigeo_test_folder name folder)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(${name} ${srcs})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    CERTIGEO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CERTIGEO_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  certigeo_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+certigeo_test_folder(certigeo_sdp_tests sdp certigeo_sdp)
+certigeo_test_folder(certigeo_bnb_tests bnb certigeo_bnb)

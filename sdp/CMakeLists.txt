@@ -5,6 +5,7 @@ add_library(certigeo_sdp
   sdpa_reader.cc
   sdpa_writer.cc
   certificate.cc
+  builders.cc
   cones.cc
   schur.cc
   newton.cc

@@ -75,6 +75,9 @@ bool ComputeSocScaling(const Eigen::Ref<const Eigen::VectorXd>& x,
   // w = (zb + J xb) / (2 gamma): the point with P(w) xb = zb.
   s->w[0] = (z[0] / sz + x[0] / sx) / (2.0 * gamma);
   s->w.tail(n - 1) = (z.tail(n - 1) / sz - x.tail(n - 1) / sx) / (2.0 * gamma);
+  // W must be P(w)^(1/2) = P(v) with v the Jordan square root of w: v = (w + e)/sqrt(2(w0+1)).
+  s->w[0] += 1.0;
+  s->w /= std::sqrt(2.0 * s->w[0]);
   s->eta = std::sqrt(sz / sx);
   SocApplyW(*s, x, s->lambda);
   return true;

@@ -1,0 +1,129 @@
+// Per-cone kernels: step lengths against bisection, NT scaling identities, Jordan algebra.
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "sdp/cones.h"
+#include "tests/sdp/test_util.h"
+
+namespace certigeo::sdp::internal {
+namespace {
+
+using certigeo::sdp::testing::TestRng;
+
+Eigen::VectorXd RandomInteriorSoc(std::mt19937_64& rng, int n) {
+  std::normal_distribution<double> g;
+  Eigen::VectorXd x(n);
+  for (int i = 0; i < n; ++i) x[i] = g(rng);
+  x[0] = x.tail(n - 1).norm() + std::abs(g(rng)) + 0.1;
+  return x;
+}
+
+bool InSoc(const Eigen::VectorXd& x) { return x[0] >= x.tail(x.size() - 1).norm(); }
+
+double BisectStep(const std::function<bool(double)>& inside) {
+  double lo = 0.0, hi = 1.0;
+  while (inside(hi) && hi < 1e6) hi *= 2.0;
+  if (inside(hi)) return kInfStep;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (inside(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+TEST(Cones, SecondOrderStepMatchesBisection) {
+  auto rng = TestRng();
+  std::normal_distribution<double> g;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 2 + trial % 5;
+    const Eigen::VectorXd x = RandomInteriorSoc(rng, n);
+    Eigen::VectorXd d(n);
+    for (int i = 0; i < n; ++i) d[i] = g(rng);
+    const double alpha = MaxStepSecondOrder(x, d);
+    const double ref = BisectStep([&](double a) { return InSoc(x + a * d); });
+    if (std::isinf(ref)) {
+      EXPECT_TRUE(std::isinf(alpha) || alpha > 1e5) << trial;
+    } else {
+      EXPECT_NEAR(alpha, ref, 1e-7 * std::max(1.0, ref)) << trial;
+    }
+  }
+}
+
+TEST(Cones, NonnegativeStep) {
+  Eigen::VectorXd x(3), d(3);
+  x << 1.0, 2.0, 3.0;
+  d << -1.0, 1.0, -6.0;
+  EXPECT_DOUBLE_EQ(MaxStepNonnegative(x, d), 0.5);
+  d << 1.0, 1.0, 1.0;
+  EXPECT_TRUE(std::isinf(MaxStepNonnegative(x, d)));
+}
+
+TEST(Cones, PsdStepMatchesBisection) {
+  auto rng = TestRng();
+  std::normal_distribution<double> g;
+  for (int trial = 0; trial < 50; ++trial) {
+    const int n = 1 + trial % 6;
+    Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return g(rng); });
+    const Eigen::MatrixXd X = B * B.transpose() + 0.1 * Eigen::MatrixXd::Identity(n, n);
+    Eigen::MatrixXd D = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return g(rng); });
+    D = 0.5 * (D + D.transpose()).eval();
+    const Eigen::MatrixXd L = X.llt().matrixL();
+    Eigen::MatrixXd work(n, n);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(n);
+    const double alpha = MaxStepPsd(L, D, &work, &eig);
+    const double ref = BisectStep([&](double a) {
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(X + a * D, Eigen::EigenvaluesOnly);
+      return es.eigenvalues().minCoeff() >= 0.0;
+    });
+    if (std::isinf(ref)) {
+      EXPECT_TRUE(std::isinf(alpha) || alpha > 1e5);
+    } else {
+      EXPECT_NEAR(alpha, ref, 1e-7 * std::max(1.0, ref)) << trial;
+    }
+  }
+}
+
+TEST(Cones, NesterovToddScalingIdentities) {
+  auto rng = TestRng();
+  for (int trial = 0; trial < 100; ++trial) {
+    const int n = 2 + trial % 6;
+    const Eigen::VectorXd x = RandomInteriorSoc(rng, n);
+    const Eigen::VectorXd z = RandomInteriorSoc(rng, n);
+    SocScaling s;
+    ASSERT_TRUE(ComputeSocScaling(x, z, &s));
+    Eigen::VectorXd wx(n), winv_z(n), back(n);
+    SocApplyW(s, x, wx);
+    SocApplyWinv(s, z, winv_z);
+    EXPECT_LT((wx - winv_z).norm(), 1e-10 * (1.0 + wx.norm())) << "W x = W^-1 z";
+    EXPECT_LT((wx - s.lambda).norm(), 1e-10 * (1.0 + wx.norm()));
+    SocApplyWinv(s, wx, back);
+    EXPECT_LT((back - x).norm(), 1e-10 * (1.0 + x.norm())) << "W^-1 W = I";
+    Eigen::MatrixXd H;
+    SocWinvSquared(s, &H);
+    Eigen::VectorXd t1(n), t2(n);
+    SocApplyWinv(s, z, t1);
+    SocApplyWinv(s, t1, t2);
+    EXPECT_LT((H * z - t2).norm(), 1e-9 * (1.0 + t2.norm())) << "W^-2 dense form";
+  }
+  SocScaling s;
+  Eigen::VectorXd outside(3);
+  outside << 1.0, 2.0, 0.0;
+  EXPECT_FALSE(ComputeSocScaling(outside, outside, &s));
+}
+
+TEST(Cones, ArrowSolveInvertsJordanProduct) {
+  auto rng = TestRng();
+  std::normal_distribution<double> g;
+  for (int trial = 0; trial < 50; ++trial) {
+    const int n = 2 + trial % 5;
+    const Eigen::VectorXd lambda = RandomInteriorSoc(rng, n);
+    Eigen::VectorXd v(n), u(n), back(n);
+    for (int i = 0; i < n; ++i) v[i] = g(rng);
+    ArrowSolve(lambda, v, u);
+    JordanProduct(lambda, u, back);
+    EXPECT_LT((back - v).norm(), 1e-9 * (1.0 + v.norm()));
+  }
+}
+
+}  // namespace
+}  // namespace certigeo::sdp::internal

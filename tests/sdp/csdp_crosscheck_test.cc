@@ -1,0 +1,128 @@
+// Randomized cross-check against the `csdp` binary (Debian coinor-csdp) on generated problems
+// that are strictly feasible on both sides, so the optimum is finite and attained.
+// The problems go through WriteSdpa, so the writer is exercised on the way.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "sdp/certificate.h"
+#include "sdp/sdpa_io.h"
+#include "sdp/solver.h"
+#include "tests/sdp/test_util.h"
+
+namespace certigeo::sdp {
+namespace {
+
+namespace fs = std::filesystem;
+using certigeo::sdp::testing::TestRng;
+
+bool HaveCsdp() { return std::system("command -v csdp > /dev/null 2>&1") == 0; }
+
+// Runs csdp on `file`; returns its primal objective value (SDPA convention, same as ours).
+bool RunCsdp(const fs::path& file, double* value) {
+  const fs::path log = fs::path(file).concat(".log");
+  // Built with a stream: GCC 12 warns falsely (-Wrestrict) on chained std::string operator+.
+  std::ostringstream cmd_stream;
+  cmd_stream << "csdp " << file.string() << " " << file.string() << ".sol > " << log.string()
+             << " 2>&1";
+  const std::string cmd = cmd_stream.str();
+  if (std::system(cmd.c_str()) != 0) return false;
+  std::ifstream in(log);
+  std::string line;
+  while (std::getline(in, line)) {
+    const std::string key = "Primal objective value:";
+    if (line.rfind(key, 0) == 0) {
+      *value = std::strtod(line.c_str() + key.size(), nullptr);
+      return true;
+    }
+  }
+  return false;
+}
+
+// Random problem with blocks {PSD n1, PSD n2, LP nl} and m constraints: y0 and X0 interior.
+ConicProblem RandomFeasibleProblem(std::mt19937_64& rng, int n1, int n2, int nl, int m) {
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  ConicProblem p;
+  p.cones = {{ConeKind::PSD, n1}, {ConeKind::PSD, n2}, {ConeKind::Nonnegative, nl}};
+  p.A.resize(m);
+  for (int i = 0; i < m; ++i) {
+    for (int b = 0; b < 2; ++b) {
+      const int n = b == 0 ? n1 : n2;
+      for (int r = 0; r < n; ++r) {
+        for (int c = r; c < n; ++c) {
+          if (u(rng) < 0.3) p.A[i].Add(b, r, c, g(rng));
+        }
+      }
+    }
+    for (int r = 0; r < nl; ++r) {
+      if (u(rng) < 0.5) p.A[i].Add(2, r, r, g(rng));
+    }
+  }
+  p.Normalize();
+  // c = A(X0) for an interior X0; A0 = A'(y0) - Z0 for an interior Z0.
+  BlockMatrix X0 = BlockMatrix::Zeros(p.cones), Z0 = BlockMatrix::Zeros(p.cones);
+  for (int b = 0; b < 2; ++b) {
+    const int n = p.cones[b].dim;
+    Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return g(rng); });
+    X0.blocks[b] = B * B.transpose() + Eigen::MatrixXd::Identity(n, n);
+    B = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return g(rng); });
+    Z0.blocks[b] = B * B.transpose() + Eigen::MatrixXd::Identity(n, n);
+  }
+  for (int r = 0; r < nl; ++r) {
+    X0.blocks[2](r, 0) = 0.5 + u(rng);
+    Z0.blocks[2](r, 0) = 0.5 + u(rng);
+  }
+  p.c.resize(m);
+  for (int i = 0; i < m; ++i) p.c[i] = Inner(p.cones, p.A[i], X0);
+  Eigen::VectorXd y0(m);
+  for (int i = 0; i < m; ++i) y0[i] = g(rng);
+  BlockMatrix A0 = BlockMatrix::Zeros(p.cones);
+  for (int i = 0; i < m; ++i) AddTo(p.cones, p.A[i], y0[i], &A0);
+  for (int b = 0; b < 3; ++b) A0.blocks[b] -= Z0.blocks[b];
+  for (int b = 0; b < 3; ++b) {
+    const Eigen::MatrixXd& B = A0.blocks[b];
+    for (int r = 0; r < B.rows(); ++r) {
+      if (p.cones[b].kind == ConeKind::PSD) {
+        for (int c = r; c < B.cols(); ++c) p.A0.Add(b, r, c, B(r, c));
+      } else {
+        p.A0.Add(b, r, r, B(r, 0));
+      }
+    }
+  }
+  p.Normalize();
+  return p;
+}
+
+TEST(CsdpCrossCheck, RandomStrictlyFeasibleProblems) {
+  if (!HaveCsdp()) GTEST_SKIP() << "csdp not installed (apt-get install coinor-csdp)";
+  auto rng = TestRng();
+  const fs::path dir = fs::temp_directory_path() / fs::path("certigeo_csdp").concat(std::to_string(getpid()));
+  fs::create_directories(dir);
+  for (int trial = 0; trial < 12; ++trial) {
+    const int n1 = 2 + trial % 5, n2 = 1 + trial % 3, nl = 1 + trial % 4;
+    const int m = 3 + (trial * 7) % 15;
+    const ConicProblem p = RandomFeasibleProblem(rng, n1, n2, nl, m);
+    const fs::path file = (dir / std::to_string(trial)).concat(".dat-s");
+    std::string why;
+    ASSERT_TRUE(WriteSdpa(p, file.string(), &why)) << why;
+    double csdp_value = 0.0;
+    ASSERT_TRUE(RunCsdp(file, &csdp_value)) << "csdp failed on " << file;
+    const Settings settings;
+    const Solution sol = Solve(p, settings);
+    ASSERT_TRUE(IsOptimal(sol.status)) << trial << ": " << sol.message;
+    EXPECT_TRUE(VerifyCertificate(p, sol, settings, &why)) << why;
+    EXPECT_NEAR(sol.cert.primal_obj, csdp_value, 1e-6 * (1.0 + std::abs(csdp_value)))
+        << "trial " << trial << " m=" << m;
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace certigeo::sdp

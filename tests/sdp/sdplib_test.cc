@@ -1,0 +1,162 @@
+// SDPLIB 1.2 regression: every problem of the required families must reach the published
+// optimum (SDPA convention) with status Solved or AlmostSolved and a verified certificate.
+//
+// Tolerance: max(1e-6 relative, half a unit in the last digit the table prints), and 1e-4
+// relative for the ill-posed hinf and the degenerate qap families.  The data live outside the
+// repository (../shared/data/sdplib); without them the test skips and says so.
+// Long problems run only with CERTIGEO_LONG_TESTS=1 (see docs/sdp.md).
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sdp/certificate.h"
+#include "sdp/sdpa_io.h"
+#include "sdp/solver.h"
+
+namespace certigeo::sdp {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kDir = fs::path(CERTIGEO_SHARED_DATA_DIR) / "sdplib";
+
+struct Published {
+  std::string text;  // as printed in the table
+  double value = 0.0;
+};
+
+// CSV columns: problem, m, m_in_table, n_total, blocks, opt_value_sdpa, status, ...
+std::map<std::string, Published> ReadTable() {
+  std::map<std::string, Published> table;
+  std::ifstream in(kDir / "optimal_values.csv");
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::string field;
+    bool quoted = false;
+    for (char ch : line) {
+      if (ch == '"') {
+        quoted = !quoted;
+      } else if (ch == ',' && !quoted) {
+        fields.push_back(field);
+        field.clear();
+      } else {
+        field += ch;
+      }
+    }
+    fields.push_back(field);
+    if (fields.size() < 7 || fields[6] != "optimal") continue;
+    table[fields[0]] = {fields[5], std::strtod(fields[5].c_str(), nullptr)};
+  }
+  // README note 14 of SDPLIB: the tabulated qap10 value is a typo for -1.093e+03.
+  if (table.count("qap10")) table["qap10"] = {"-1.093e+03", -1093.0};
+  return table;
+}
+
+// Half a unit in the last printed digit, relative to the value: "-4.25e+02" -> 0.5 / 425.
+double PrintedPrecision(const Published& p) {
+  const std::string& t = p.text;
+  const size_t e = t.find_first_of("eE");
+  const std::string mantissa = t.substr(0, e);
+  const int exponent = e == std::string::npos ? 0 : std::atoi(t.c_str() + e + 1);
+  const size_t dot = mantissa.find('.');
+  const int decimals = dot == std::string::npos ? 0 : static_cast<int>(mantissa.size() - dot - 1);
+  const double half_unit = 0.5 * std::pow(10.0, exponent - decimals);
+  return half_unit / std::max(1e-300, std::abs(p.value));
+}
+
+bool IsLong(const std::string& name) {
+  static const std::vector<std::string> kLong = {"theta5", "theta6", "qap9", "qap10"};
+  return std::find(kLong.begin(), kLong.end(), name) != kLong.end();
+}
+
+class Sdplib : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Sdplib, MatchesPublishedOptimum) {
+  const std::string name = GetParam();
+  const fs::path file = kDir / (name + ".dat-s");
+  if (!fs::exists(file)) GTEST_SKIP() << "SDPLIB data not found at " << file;
+  if (IsLong(name) && !std::getenv("CERTIGEO_LONG_TESTS")) {
+    GTEST_SKIP() << name << " is a long case: run with CERTIGEO_LONG_TESTS=1";
+  }
+  const auto table = ReadTable();
+  ASSERT_TRUE(table.count(name)) << "no published optimum for " << name;
+  const Published& pub = table.at(name);
+  SdpaError err;
+  const auto problem = ReadSdpa(file.string(), &err);
+  ASSERT_TRUE(problem) << err.message;
+  const Settings settings;
+  const Solution sol = Solve(*problem, settings);
+  ASSERT_TRUE(IsOptimal(sol.status)) << ToString(sol.status) << ": " << sol.message;
+  std::string why;
+  EXPECT_TRUE(VerifyCertificate(*problem, sol, settings, &why)) << why;
+  const bool loose = name.rfind("hinf", 0) == 0 || name.rfind("qap", 0) == 0;
+  const double tol = std::max(loose ? 1e-4 : 1e-6, PrintedPrecision(pub));
+  const double scale = std::max(1.0, std::abs(pub.value));
+  EXPECT_LE(std::abs(sol.cert.primal_obj - pub.value) / scale, tol)
+      << "primal " << sol.cert.primal_obj << " vs published " << pub.text;
+  EXPECT_LE(std::abs(sol.cert.dual_obj - pub.value) / scale, tol)
+      << "dual " << sol.cert.dual_obj << " vs published " << pub.text;
+  // The safe bound brackets the optimum whenever it is finite.
+  if (std::isfinite(sol.cert.safe_lower_bound)) {
+    EXPECT_LE(sol.cert.safe_lower_bound, pub.value + tol * scale);
+  }
+}
+
+std::vector<std::string> RequiredProblems() {
+  std::vector<std::string> names;
+  for (int i : {1, 2, 4, 5}) names.push_back("control" + std::to_string(i));
+  for (int i : {1, 2, 3, 5, 6, 7, 9, 10, 11, 12, 13, 14, 15}) names.push_back("hinf" + std::to_string(i));
+  for (int i : {1, 2, 3, 4, 6, 8}) names.push_back("truss" + std::to_string(i));
+  for (int i : {1, 3, 4, 5, 6}) names.push_back("theta" + std::to_string(i));
+  for (int i : {5, 7, 8, 9, 10}) names.push_back("qap" + std::to_string(i));
+  for (int i : {0, 4, 8}) names.push_back("arch" + std::to_string(i));
+  for (const char* s : {"mcp100", "mcp124-1", "mcp124-3", "mcp124-4", "mcp250-1", "mcp250-2",
+                        "mcp250-3", "mcp250-4", "gpp100", "gpp124-1", "gpp124-2", "gpp124-4",
+                        "gpp250-1", "gpp250-2", "gpp250-3", "gpp250-4"}) {
+    names.push_back(s);
+  }
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Required, Sdplib, ::testing::ValuesIn(RequiredProblems()),
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                           std::string n = param_info.param;
+                           for (char& ch : n) {
+                             if (ch == '-') ch = '_';
+                           }
+                           return n;
+                         });
+
+// infp*/infd* are infeasible in SDPA's sense of primal and dual.
+TEST(SdplibInfeasible, ReportedWithCertificate) {
+  const std::vector<std::pair<std::string, Status>> cases = {
+      {"infp1", Status::PrimalInfeasible}, {"infp2", Status::PrimalInfeasible},
+      {"infd1", Status::DualInfeasible}, {"infd2", Status::DualInfeasible}};
+  int found = 0;
+  for (const auto& [name, expected] : cases) {
+    const fs::path file = kDir / (name + ".dat-s");
+    if (!fs::exists(file)) continue;
+    ++found;
+    SdpaError err;
+    const auto problem = ReadSdpa(file.string(), &err);
+    ASSERT_TRUE(problem) << err.message;
+    const Settings settings;
+    const Solution sol = Solve(*problem, settings);
+    EXPECT_EQ(sol.status, expected) << name << ": " << ToString(sol.status) << " " << sol.message;
+    std::string why;
+    EXPECT_TRUE(VerifyCertificate(*problem, sol, settings, &why)) << name << ": " << why;
+  }
+  if (found == 0) GTEST_SKIP() << "no infp/infd files in " << kDir;
+}
+
+}  // namespace
+}  // namespace certigeo::sdp

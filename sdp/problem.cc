@@ -17,6 +17,11 @@ const char* ToString(ConeKind kind) {
 }
 
 void SparseBlockMatrix::Add(int block, int row, int col, double value) {
+  // Builders add block by block: the last part is the usual hit.
+  if (!parts.empty() && parts.back().block == block) {
+    parts.back().entries.push_back({row, col, value});
+    return;
+  }
   for (auto& p : parts) {
     if (p.block == block) {
       p.entries.push_back({row, col, value});
@@ -129,7 +134,9 @@ bool ConicProblem::Validate(std::string* why) const {
   }
   if (!CheckMatrix(cones, A0, "A0", why)) return false;
   for (int i = 0; i < num_vars(); ++i) {
-    if (!CheckMatrix(cones, A[i], "A" + std::to_string(i + 1), why)) return false;
+    std::string name = "A";  // appended, not operator+: GCC 12 warns falsely (-Wrestrict)
+    name += std::to_string(i + 1);
+    if (!CheckMatrix(cones, A[i], name, why)) return false;
   }
   return true;
 }

@@ -15,3 +15,10 @@ endfunction()
 
 certigeo_test_folder(certigeo_sdp_tests sdp certigeo_sdp)
 certigeo_test_folder(certigeo_bnb_tests bnb certigeo_bnb)
+
+# CLI tests run the real binary.
+certigeo_test_folder(certigeo_cli_tests cli nlohmann_json::nlohmann_json)
+if(TARGET certigeo_cli_tests)
+  target_compile_definitions(certigeo_cli_tests PRIVATE CERTIGEO_BINARY="$<TARGET_FILE:certigeo>")
+  add_dependencies(certigeo_cli_tests certigeo)
+endif()

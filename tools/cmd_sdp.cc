@@ -39,6 +39,11 @@ nlohmann::json ToJson(const sdp::ConicProblem& problem, const sdp::Solution& sol
   j["safe_lower_bound"] = Number(c.safe_lower_bound);
   j["safe_upper_bound"] = Number(c.safe_upper_bound);
   j["ray_residual"] = Number(c.ray_residual);
+  nlohmann::json ex = nlohmann::json::array(), ez = nlohmann::json::array();
+  for (double v : c.block_min_eig_X) ex.push_back(Number(v));
+  for (double v : c.block_min_eig_Z) ez.push_back(Number(v));
+  j["block_min_eig_X"] = ex;
+  j["block_min_eig_Z"] = ez;
   j["certificate_verified"] = verified;
   if (!verified) j["certificate_note"] = verify_note;
   j["iterations"] = sol.iterations;

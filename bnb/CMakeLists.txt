@@ -1,4 +1,13 @@
-# Generic branch and bound: header-only engine (templated on the problem) plus small helpers.
-add_library(certigeo_bnb INTERFACE)
-target_include_directories(certigeo_bnb INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(certigeo_bnb INTERFACE Threads::Threads)
+# Generic branch and bound: the engine is a header template over the problem module
+# (branch_and_bound.h); its non-template core and helpers are compiled here.
+add_library(certigeo_bnb STATIC
+  node.cc
+  node_queue.cc
+  options.cc
+  report.cc
+  search_state.cc
+  thread_pool.cc
+)
+target_include_directories(certigeo_bnb PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(certigeo_bnb PUBLIC Threads::Threads)
+certigeo_warnings(certigeo_bnb)

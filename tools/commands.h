@@ -16,5 +16,7 @@ constexpr int kExitBadInput = 2;
 
 /// Registers `certigeo sdp`; *exit_code is set when it runs.
 void RegisterSdpCommand(CLI::App* app, int* exit_code);
+/// Registers `certigeo bench` (subcommand `sdp`); *exit_code is set when it runs.
+void RegisterBenchCommand(CLI::App* app, int* exit_code);
 
 }  // namespace certigeo::cli

@@ -24,6 +24,11 @@ void Expand(BlockCoef* coef) {
   std::sort(cols.begin(), cols.end());
   cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
   coef->cols = std::move(cols);
+  coef->col_slot.clear();
+  for (const auto& e : coef->full) {
+    const auto it = std::lower_bound(coef->cols.begin(), coef->cols.end(), e.col);
+    coef->col_slot.push_back(static_cast<int>(it - coef->cols.begin()));
+  }
 }
 
 // Chooses, per PSD block, which variables get the dense Schur path.  The entrywise formula costs

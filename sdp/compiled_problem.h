@@ -20,6 +20,7 @@ struct BlockCoef {
   std::vector<Entry> upper;
   std::vector<Entry> full;
   std::vector<int> cols;      ///< distinct column indices of `full` (PSD only)
+  std::vector<int> col_slot;  ///< per entry of `full`: index of its column in `cols`
   double norm_fro = 0.0;
   bool dense_schur = false;   ///< form X A_i Z^-1 densely instead of the entrywise formula
 };

@@ -30,13 +30,18 @@ struct IpmState {
   std::vector<BlockScaling> scaling;
 
   Eigen::MatrixXd M;          // Schur complement (upper), factored in place
+  Eigen::MatrixXd M_copy;     // unfactored upper triangle, for shifted retries
   Eigen::VectorXd rb;         // c - A(X)
   Eigen::VectorXd r1;         // right-hand side of the Schur system
   Eigen::VectorXd tmp_m;
 
   // Zero blocks: Bz (m x nz) maps the free X part into the equalities A(X) = c.
   Eigen::MatrixXd Bz, MtBz, K;
-  Eigen::VectorXd r2, dxz, tmp_nz;
+  Eigen::VectorXd r2, dxz, tmp_nz, dxz_corr;
+  Eigen::VectorXd dy_corr;
+  // Conjugate-gradient refinement of dy against the exact Schur operator.
+  Eigen::VectorXd pcg_r, pcg_z, pcg_p, pcg_q, pcg_x;
+  BlockMatrix op_in, op_out;
   double rho = 1.0;
   std::vector<int> zero_offset;   // per block: first row in the stacked zero rows, or -1
 

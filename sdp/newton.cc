@@ -16,11 +16,11 @@ void IpmState::Allocate(const CompiledProblem& cp) {
   const int m = cp.m;
   std::vector<Cone> cones;
   for (const auto& b : cp.blocks) cones.push_back(b.cone);
-  for (BlockMatrix* bm : {&X, &Z, &dX, &dZ, &dX_aff, &dZ_aff, &Rz, &G, &T}) {
+  for (BlockMatrix* bm : {&X, &Z, &dX, &dZ, &dX_aff, &dZ_aff, &Rz, &G, &T, &op_in, &op_out}) {
     *bm = BlockMatrix::Zeros(cones);
   }
   y = dy = dy_aff = Eigen::VectorXd::Zero(m);
-  M = Eigen::MatrixXd::Zero(m, m);
+  M = M_copy = Eigen::MatrixXd::Zero(m, m);
   rb = r1 = tmp_m = Eigen::VectorXd::Zero(m);
   scaling.assign(cp.blocks.size(), BlockScaling());
   zero_offset.assign(cp.blocks.size(), -1);
@@ -63,7 +63,9 @@ void IpmState::Allocate(const CompiledProblem& cp) {
   }
   MtBz = Eigen::MatrixXd::Zero(m, nz);
   K = Eigen::MatrixXd::Zero(nz, nz);
-  r2 = dxz = tmp_nz = Eigen::VectorXd::Zero(nz);
+  r2 = dxz = tmp_nz = dxz_corr = Eigen::VectorXd::Zero(nz);
+  dy_corr = Eigen::VectorXd::Zero(m);
+  pcg_r = pcg_z = pcg_p = pcg_q = pcg_x = Eigen::VectorXd::Zero(m);
 }
 
 namespace {
@@ -138,9 +140,21 @@ bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s) {
     s->M.triangularView<Eigen::Upper>() += s->rho * (s->Bz * s->Bz.transpose());
   }
   // Tiny relative regularization guards against round-off indefiniteness.
-  const double reg = 1e-14 * std::max(1.0, s->M.diagonal().cwiseAbs().maxCoeff());
-  s->M.diagonal().array() += reg;
-  if (!CholeskyUpper(&s->M)) return false;
+  // When the factorization still fails (M numerically indefinite near the end of an
+  // ill-posed solve), retry with larger shifts: the refinement of SolveNewton works against the
+  // exact operator, so the factor only needs to be a good preconditioner.
+  const double dscale = std::max(1.0, s->M.diagonal().cwiseAbs().maxCoeff());
+  s->M_copy.triangularView<Eigen::Upper>() = s->M.triangularView<Eigen::Upper>();
+  bool factored = false;
+  double reg = 1e-14 * dscale;
+  for (int attempt = 0; attempt < 4 && !factored; ++attempt, reg *= 1e3) {
+    if (attempt > 0) {
+      s->M.triangularView<Eigen::Upper>() = s->M_copy.triangularView<Eigen::Upper>();
+    }
+    s->M.diagonal().array() += reg;
+    factored = CholeskyUpper(&s->M);
+  }
+  if (!factored) return false;
   if (nz > 0) {
     s->MtBz = s->Bz;
     CholeskySolveUpper(s->M, s->MtBz);
@@ -204,6 +218,57 @@ void FormComplementarityRhs(const CompiledProblem& cp, IpmState* s, double sigma
   }
 }
 
+namespace {
+
+// Solves [M -Bz; Bz' 0] [dy; dxz] = [r1; r2] with the factors from FactorNewtonSystem.
+void SolveSchur(IpmState* s, const Eigen::VectorXd& r1, const Eigen::VectorXd& r2,
+                Eigen::VectorXd* dy, Eigen::VectorXd* dxz) {
+  if (s->Bz.cols() == 0) {
+    *dy = r1;
+    CholeskySolveUpper(s->M, *dy);
+    return;
+  }
+  dy->noalias() = s->rho * (s->Bz * r2);
+  *dy += r1;
+  CholeskySolveUpper(s->M, *dy);                    // v = Mt^-1 (r1 + rho Bz r2)
+  *dxz = r2;
+  dxz->noalias() -= s->Bz.transpose() * (*dy);
+  CholeskySolveUpper(s->K, *dxz);                   // dxz = K^-1 (r2 - Bz' v)
+  dy->noalias() += s->MtBz * (*dxz);
+}
+
+// dZ = A'(dy) + Rz, dX = G - H(dZ); Zero blocks take dxz.
+void RecoverDirection(const CompiledProblem& cp, IpmState* s, const Eigen::VectorXd& dy,
+                      BlockMatrix* dX, BlockMatrix* dZ) {
+  ApplyAdjoint(cp, dy, dZ, /*subtract_a0=*/false);
+  for (size_t k = 0; k < cp.blocks.size(); ++k) {
+    const auto& block = cp.blocks[k];
+    if (block.cone.kind == ConeKind::Zero) {
+      dZ->blocks[k].setZero();
+      dX->blocks[k].col(0) = s->dxz.segment(s->zero_offset[k], block.cone.dim);
+      continue;
+    }
+    dZ->blocks[k] += s->Rz.blocks[k];
+    ApplyH(block, &s->scaling[k], s->X.blocks[k], dZ->blocks[k], &s->T.blocks[k]);
+    dX->blocks[k] = s->G.blocks[k] - s->T.blocks[k];
+  }
+}
+
+// q = A(H(A'(v))) over the cone blocks (the Schur operator applied exactly, no Zero blocks).
+void ApplyOperator(const CompiledProblem& cp, IpmState* s, const Eigen::VectorXd& v,
+                   Eigen::VectorXd* q) {
+  ApplyAdjoint(cp, v, &s->op_in, /*subtract_a0=*/false);
+  for (size_t k = 0; k < cp.blocks.size(); ++k) {
+    ApplyH(cp.blocks[k], &s->scaling[k], s->X.blocks[k], s->op_in.blocks[k],
+           &s->op_out.blocks[k]);
+  }
+  ApplyForward(cp, s->op_out, q);
+}
+
+constexpr int kPcgMaxIter = 10;
+
+}  // namespace
+
 void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, BlockMatrix* dX,
                  BlockMatrix* dZ) {
   // T = G - H(Rz) on cone blocks; r1 = A(T) - rb.
@@ -218,33 +283,71 @@ void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, Bl
   }
   ApplyForward(cp, s->T, &s->r1);
   s->r1 -= s->rb;
-  const Eigen::Index nz = s->Bz.cols();
-  if (nz == 0) {
-    *dy = s->r1;
-    CholeskySolveUpper(s->M, *dy);
-  } else {
-    for (size_t k = 0; k < cp.blocks.size(); ++k) {
-      if (s->zero_offset[k] < 0) continue;
-      s->r2.segment(s->zero_offset[k], cp.blocks[k].cone.dim) = -s->Rz.blocks[k].col(0);
-    }
-    *dy = s->r1 + s->rho * (s->Bz * s->r2);
-    CholeskySolveUpper(s->M, *dy);                       // v = Mt^-1 (r1 + rho Bz r2)
-    s->dxz = s->r2 - s->Bz.transpose() * (*dy);
-    CholeskySolveUpper(s->K, s->dxz);                    // dxz = K^-1 (r2 - Bz' v)
-    dy->noalias() += s->MtBz * s->dxz;
-  }
-  // dZ = A'(dy) + Rz, dX = G - H(dZ).
-  ApplyAdjoint(cp, *dy, dZ, /*subtract_a0=*/false);
   for (size_t k = 0; k < cp.blocks.size(); ++k) {
-    const auto& block = cp.blocks[k];
-    if (block.cone.kind == ConeKind::Zero) {
-      dZ->blocks[k].setZero();
-      dX->blocks[k].col(0) = s->dxz.segment(s->zero_offset[k], block.cone.dim);
-      continue;
+    if (s->zero_offset[k] < 0) continue;
+    s->r2.segment(s->zero_offset[k], cp.blocks[k].cone.dim) = -s->Rz.blocks[k].col(0);
+  }
+  SolveSchur(s, s->r1, s->r2, dy, &s->dxz);
+  RecoverDirection(cp, s, *dy, dX, dZ);
+  // Refinement against the operator itself (not the factored M): when M is ill-conditioned,
+  // A(dX) drifts from rb and the equality residual stops decreasing.  Without Zero blocks the
+  // operator Op(v) = A(H(A'(v))) is symmetric positive definite, so preconditioned conjugate
+  // gradients with the Cholesky factor as preconditioner converge even when plain refinement
+  // (which needs ||I - M^-1 Op|| < 1) diverges.  With Zero blocks: two rounds of plain refinement.
+  const double target = s->rb.norm();
+  const double tol = 1e-12 * std::max(1.0, target);
+  ApplyForward(cp, *dX, &s->tmp_m);
+  s->tmp_m -= s->rb;
+  if (s->tmp_m.norm() > tol) {
+    if (s->Bz.cols() == 0) {
+      // Solve Op(x) = A(dX) - rb; then dy += x.
+      s->pcg_r = s->tmp_m;
+      s->pcg_x.setZero();
+      double rz_old = 0.0;
+      for (int iter = 0; iter < kPcgMaxIter; ++iter) {
+        s->pcg_z = s->pcg_r;
+        CholeskySolveUpper(s->M, s->pcg_z);
+        const double rz = s->pcg_r.dot(s->pcg_z);
+        if (!(rz > 0.0)) break;
+        if (iter == 0) {
+          s->pcg_p = s->pcg_z;
+        } else {
+          s->pcg_p = s->pcg_z + (rz / rz_old) * s->pcg_p;
+        }
+        rz_old = rz;
+        ApplyOperator(cp, s, s->pcg_p, &s->pcg_q);
+        const double pq = s->pcg_p.dot(s->pcg_q);
+        if (!(pq > 0.0)) break;
+        const double step = rz / pq;
+        s->pcg_x += step * s->pcg_p;
+        s->pcg_r -= step * s->pcg_q;
+        if (s->pcg_r.norm() <= tol) break;
+      }
+      const double miss_before = s->tmp_m.norm();
+      *dy += s->pcg_x;
+      RecoverDirection(cp, s, *dy, dX, dZ);
+      // In the round-off regime CG can make things worse: keep the better direction.
+      ApplyForward(cp, *dX, &s->tmp_m);
+      s->tmp_m -= s->rb;
+      if (!(s->tmp_m.norm() <= miss_before)) {
+        *dy -= s->pcg_x;
+        RecoverDirection(cp, s, *dy, dX, dZ);
+      }
+    } else {
+      for (int round = 0; round < 2; ++round) {
+        if (round > 0) {
+          ApplyForward(cp, *dX, &s->tmp_m);
+          s->tmp_m -= s->rb;
+          if (!(s->tmp_m.norm() > tol)) break;
+        }
+        s->r1 = s->tmp_m;
+        s->tmp_nz.setZero();
+        SolveSchur(s, s->r1, s->tmp_nz, &s->dy_corr, &s->dxz_corr);
+        *dy += s->dy_corr;
+        s->dxz += s->dxz_corr;
+        RecoverDirection(cp, s, *dy, dX, dZ);
+      }
     }
-    dZ->blocks[k] += s->Rz.blocks[k];
-    ApplyH(block, &s->scaling[k], s->X.blocks[k], dZ->blocks[k], &s->T.blocks[k]);
-    dX->blocks[k] = s->G.blocks[k] - s->T.blocks[k];
   }
 }
 

@@ -60,16 +60,25 @@ void AddPsdSchur(const CompiledBlock& block, const Eigen::MatrixXd& X, const Eig
         AddUpper(M, coefs[p].var, cq.var, InnerFull(coefs[p], *work2));
       }
     } else {
-      // M_pq = sum_{(a,b,v) in A_p} sum_{(c,d,w) in A_q} v w X(a,c) Zinv(d,b)
+      // (X A_q Zinv)(a, b) = sum_j XA(j, a) Zc(j, b) over the k distinct columns c_j of A_q,
+      // with XA(j, a) = (X A_q)(a, c_j) and Zc(j, b) = Zinv(c_j, b); then
+      // M_pq = sum_{(a,b,v) in A_p} v XA(:, a) . Zc(:, b): k flops per entry of A_p instead of
+      // nnz(A_q).  Both k x n panels live in the top rows of the n x n scratch matrices, so
+      // every column is a contiguous k-vector.
+      const Eigen::Index k = static_cast<Eigen::Index>(cq.cols.size());
+      auto XA = work->topRows(k);
+      auto Zc = work2->topRows(k);
+      XA.setZero();
+      for (size_t t = 0; t < cq.full.size(); ++t) {
+        const auto& e = cq.full[t];
+        XA.row(cq.col_slot[t]) += e.value * X.col(e.row).transpose();   // X symmetric
+      }
+      for (Eigen::Index j = 0; j < k; ++j) Zc.row(j) = Zinv.col(cq.cols[j]).transpose();
       for (size_t p = 0; p <= q; ++p) {
         const BlockCoef& cp = coefs[p];
         if (cp.dense_schur) continue;
         double s = 0.0;
-        for (const auto& ep : cp.full) {
-          for (const auto& eq : cq.full) {
-            s += ep.value * eq.value * X(ep.row, eq.row) * Zinv(eq.col, ep.col);
-          }
-        }
+        for (const auto& ep : cp.full) s += ep.value * XA.col(ep.row).dot(Zc.col(ep.col));
         AddUpper(M, cp.var, cq.var, s);
       }
     }

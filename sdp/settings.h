@@ -16,7 +16,7 @@ struct Settings {
   double reduced_tol_feas = 1e-5;
   double tol_infeas = 1e-8;           ///< ray residual for an infeasibility certificate
   double step_fraction = 0.95;        ///< fraction of the distance to the boundary taken per step
-  int stall_iters = 5;                ///< stop after this many iterations without progress
+  int stall_iters = 8;                ///< stop after this many iterations without progress
   double divergence = 1e12;           ///< iterate norm treated as divergence (infeasibility test)
   bool verbose = false;               ///< print one line per iteration to stderr
   /// Box on |y_i| known to the caller (0 = unknown).  Used to make the safe bound valid even when

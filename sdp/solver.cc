@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "sdp/certificate.h"
 #include "sdp/compiled_problem.h"
@@ -19,6 +20,7 @@ using internal::IpmState;
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr double kNoRay = std::numeric_limits<double>::infinity();
 
 double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
@@ -34,6 +36,13 @@ double FroNorm(const CompiledProblem& cp, const BlockMatrix& B) {
 struct Measures {
   double pobj = 0.0, dobj = 0.0, gap_rel = 0.0, pinf = 0.0, dinf = 0.0;
   double merit() const { return std::max({gap_rel, pinf, dinf}); }
+  /// Distance to the reduced tier: below 1 means the iterate meets it.  Used to pick the
+  /// best iterate, so the fallback keeps the one that satisfies the tier when one does.
+  double tier_merit(const Settings& st) const {
+    const double tg = std::max(st.reduced_tol_gap_rel, 1e-300);
+    const double tf = std::max(st.reduced_tol_feas, 1e-300);
+    return std::max({gap_rel / tg, pinf / tf, dinf / tf});
+  }
 };
 
 }  // namespace
@@ -46,6 +55,7 @@ struct Solver::Impl {
   // Best iterate seen, restored when the solve ends without meeting a tier.
   Eigen::VectorXd best_y;
   BlockMatrix best_X, best_Z;
+  BlockMatrix neg_a0;   // -A0 (dense), built once in Setup() for the dual ray test
 
   void InitialPoint();
   Measures Measure();
@@ -130,9 +140,10 @@ bool Solver::Impl::DualInfeasibleRay(const Measures& me, double* residual) {
   // (D) infeasible: y with A'(y) in K and c'y < 0.  A'(y) = Z + A0 + Rz; the ray residual is the
   // part of A'(y)/(-c'y) that is not the cone element Z/(-c'y).
   if (!(me.pobj < 0.0)) return false;
-  internal::ApplyAdjoint(cp, Eigen::VectorXd::Zero(cp.m), &s.T);  // T = -A0
   double sq = 0.0;
-  for (size_t k = 0; k < cp.blocks.size(); ++k) sq += (s.Rz.blocks[k] - s.T.blocks[k]).squaredNorm();
+  for (size_t k = 0; k < cp.blocks.size(); ++k) {
+    sq += (s.Rz.blocks[k] - neg_a0.blocks[k]).squaredNorm();
+  }
   *residual = std::sqrt(sq) / (-me.pobj);
   return *residual < settings.tol_infeas && s.y.norm() > 1e2;
 }
@@ -145,29 +156,49 @@ Solution Solver::Impl::Run() {
   best_X = s.X;
   best_Z = s.Z;
   double best_merit = std::numeric_limits<double>::infinity();
+  double best_gap = best_merit, best_pinf = best_merit, best_dinf = best_merit;
+  double best_ray = best_merit;
   int since_best = 0;
   Status status = Status::MaxIterations;
   std::string message = "iteration limit reached";
   double gamma = settings.step_fraction;
+  double last_step_x = 0.0, last_step_z = 0.0, last_sigma = 0.0;
   int it = 0;
   for (; it <= settings.max_iter; ++it) {
     const Measures me = Measure();
     if (settings.verbose) {
-      std::fprintf(stderr, "%3d  pobj % .9e  dobj % .9e  gap %.2e  pinf %.2e  dinf %.2e\n", it,
-                   me.pobj, me.dobj, me.gap_rel, me.pinf, me.dinf);
+      std::fprintf(stderr,
+                   "%3d  pobj % .9e  dobj % .9e  gap %.2e  pinf %.2e  dinf %.2e  mu %.2e  "
+                   "step %.2f %.2f  sigma %.2f  |X| %.1e |y| %.1e\n",
+                   it, me.pobj, me.dobj, me.gap_rel, me.pinf, me.dinf,
+                   internal::Complementarity(cp, s.X, s.Z) / std::max(1, cp.degree), last_step_x,
+                   last_step_z, last_sigma, FroNorm(cp, s.X), s.y.norm());
     }
     if (!std::isfinite(me.merit())) {
       status = Status::NumericalError;
       message = "non-finite iterate";
       break;
     }
-    if (me.merit() < 0.5 * best_merit || (me.merit() < best_merit && since_best == 0)) {
-      since_best = 0;
-    } else {
-      ++since_best;
+    // Progress = any of gap, primal or dual infeasibility improving by 10% on its best so
+    // far; degenerate problems converge slowly but keep improving one of them.
+    // An infeasible problem makes progress by growing a ray: count its residual too.
+    double ray_p = kNoRay, ray_d = kNoRay;
+    const bool primal_ray = PrimalInfeasibleRay(me, &ray_p);
+    const bool dual_ray = DualInfeasibleRay(me, &ray_d);
+    // The reference values move only when progress is declared, so a slow but steady
+    // decrease (a few percent per iteration) still counts.
+    const bool progress = me.gap_rel < 0.9 * best_gap || me.pinf < 0.9 * best_pinf ||
+                          me.dinf < 0.9 * best_dinf || ray_p < 0.9 * best_ray ||
+                          ray_d < 0.9 * best_ray;
+    since_best = progress ? 0 : since_best + 1;
+    if (progress) {
+      best_ray = std::min({best_ray, ray_p, ray_d});
+      best_gap = std::min(best_gap, me.gap_rel);
+      best_pinf = std::min(best_pinf, me.pinf);
+      best_dinf = std::min(best_dinf, me.dinf);
     }
-    if (me.merit() < best_merit) {
-      best_merit = me.merit();
+    if (me.tier_merit(settings) < best_merit) {
+      best_merit = me.tier_merit(settings);
       best_y = s.y;
       best_X = s.X;
       best_Z = s.Z;
@@ -178,13 +209,12 @@ Solution Solver::Impl::Run() {
       message = "converged";
       break;
     }
-    double ray = 0.0;
-    if (PrimalInfeasibleRay(me, &ray)) {
+    if (primal_ray) {
       status = Status::PrimalInfeasible;
       message = "primal infeasible (SDPA sense): ray X found";
       break;
     }
-    if (DualInfeasibleRay(me, &ray)) {
+    if (dual_ray) {
       status = Status::DualInfeasible;
       message = "dual infeasible (SDPA sense): ray y found";
       break;
@@ -235,13 +265,29 @@ Solution Solver::Impl::Run() {
     internal::MaxSteps(cp, &s, s.dX, s.dZ, &ax, &az);
     gamma = std::max(settings.step_fraction, 0.9 + 0.09 * std::min(ax, az));
     gamma = std::min(gamma, 0.995);
-    const double step_x = std::min(1.0, gamma * ax);
+    double step_x = std::min(1.0, gamma * ax);
     const double step_z = std::min(1.0, gamma * az);
+    // In exact arithmetic c - A(X + a dX) = (1 - a) rb.  When round-off in the Newton solve
+    // makes A(dX) miss rb by more than rb itself, a long step corrupts X's equality residual
+    // (and with it the gap); shorten the X step until the residual at most doubles.
+    if (me.gap_rel < 1e-3) {
+      internal::ApplyForward(cp, s.dX, &s.tmp_m);      // A(dX)
+      const double floor = 0.5 * settings.tol_feas * (1.0 + cp.c_norm);
+      const double limit = std::max(2.0 * s.rb.norm(), floor);
+      for (int halve = 0; halve < 6; ++halve) {
+        s.r1 = s.rb - step_x * s.tmp_m;
+        if (s.r1.norm() <= limit) break;
+        step_x *= 0.5;
+      }
+    }
     for (size_t k = 0; k < cp.blocks.size(); ++k) {
       s.X.blocks[k] += step_x * s.dX.blocks[k];
       s.Z.blocks[k] += step_z * s.dZ.blocks[k];
     }
     s.y += step_z * s.dy;
+    last_step_x = step_x;
+    last_step_z = step_z;
+    last_sigma = sigma;
     if (std::max(step_x, step_z) < 1e-10) {
       status = Status::NumericalError;
       message = "step length collapsed";
@@ -287,6 +333,8 @@ bool Solver::Setup(const ConicProblem& problem, const Settings& settings, std::s
   impl_->settings = settings;
   impl_->cp = internal::Compile(problem);
   impl_->s.Allocate(impl_->cp);
+  impl_->neg_a0 = impl_->s.T;  // block shapes; s.y is zero after Allocate()
+  internal::ApplyAdjoint(impl_->cp, impl_->s.y, &impl_->neg_a0);
   (void)Seconds(start);
   return true;
 }

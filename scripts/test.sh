@@ -1,6 +1,5 @@
 #!/usr/bin/env bash
-# Builds everything and runs the whole test suite (CTest).  Long SDPLIB cases are skipped
-# unless CERTIGEO_LONG_TESTS=1.
+# Builds everything and runs the whole test suite (CTest).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh

@@ -14,17 +14,6 @@ SparseBlockMatrix Scaled(const SparseBlockMatrix& S, double alpha) {
 
 }  // namespace
 
-ConicProblem FromStandardForm(const std::vector<Cone>& cones, const SparseBlockMatrix& C,
-                              const std::vector<SparseBlockMatrix>& A, const Eigen::VectorXd& b) {
-  ConicProblem p;
-  p.cones = cones;
-  p.A0 = Scaled(C, -1.0);
-  p.A = A;
-  p.c = b;
-  p.Normalize();
-  return p;
-}
-
 ConicProblem FromLmiForm(const std::vector<Cone>& cones, const Eigen::VectorXd& c,
                          const SparseBlockMatrix& F0, const std::vector<SparseBlockMatrix>& F) {
   ConicProblem p;
@@ -34,6 +23,13 @@ ConicProblem FromLmiForm(const std::vector<Cone>& cones, const Eigen::VectorXd& 
   p.c = c;
   p.Normalize();
   return p;
+}
+
+// The SDPA pair is exactly these two forms, so the maps coincide: min <C,X> is (D) with
+// A0 = -C, as min c'y s.t. F0 + sum y_i F_i in K is (P) with A0 = -F0.
+ConicProblem FromStandardForm(const std::vector<Cone>& cones, const SparseBlockMatrix& C,
+                              const std::vector<SparseBlockMatrix>& A, const Eigen::VectorXd& b) {
+  return FromLmiForm(cones, b, C, A);
 }
 
 }  // namespace certigeo::sdp

@@ -4,7 +4,7 @@
 // Tolerance: max(1e-6 relative, half a unit in the last digit the table prints), and 1e-4
 // relative for the ill-posed hinf and the degenerate qap families.  The data live outside the
 // repository (../shared/data/sdplib); without them the test skips and says so.
-// Long problems run only with CERTIGEO_LONG_TESTS=1 (see docs/sdp.md).
+// The whole required set runs by default (about 20 s on 2 cores).
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -73,10 +73,6 @@ double PrintedPrecision(const Published& p) {
   return half_unit / std::max(1e-300, std::abs(p.value));
 }
 
-bool IsLong(const std::string& name) {
-  static const std::vector<std::string> kLong = {"theta5", "theta6", "qap9", "qap10"};
-  return std::find(kLong.begin(), kLong.end(), name) != kLong.end();
-}
 
 // Problems on which the solver is known to fall short of the target (see docs/benchmarks.md):
 // control4/5 and truss6 stall in the AlmostSolved tier at 2e-6..2e-5 relative error, and most
@@ -96,9 +92,6 @@ TEST_P(Sdplib, MatchesPublishedOptimum) {
   const std::string name = GetParam();
   const fs::path file = kDir / (name + ".dat-s");
   if (!fs::exists(file)) GTEST_SKIP() << "SDPLIB data not found at " << file;
-  if (IsLong(name) && !std::getenv("CERTIGEO_LONG_TESTS")) {
-    GTEST_SKIP() << name << " is a long case: run with CERTIGEO_LONG_TESTS=1";
-  }
   const auto table = ReadTable();
   ASSERT_TRUE(table.count(name)) << "no published optimum for " << name;
   const Published& pub = table.at(name);

@@ -19,14 +19,19 @@ void ExpectVerified(const ConicProblem& p, const Solution& sol, const Settings& 
   EXPECT_TRUE(VerifyCertificate(p, sol, s, &why)) << why;
 }
 
-TEST(Solver, OneByOne) {
-  // min y s.t. y - 1 >= 0  (PSD 1x1).
+// min y s.t. y - 1 >= 0  (PSD 1x1); value 1.
+ConicProblem OneByOneProblem() {
   ConicProblem p;
   p.cones = {{ConeKind::PSD, 1}};
   p.c = Eigen::VectorXd::Ones(1);
   p.A0.Add(0, 0, 0, 1.0);
   p.A.resize(1);
   p.A[0].Add(0, 0, 0, 1.0);
+  return p;
+}
+
+TEST(Solver, OneByOne) {
+  const ConicProblem p = OneByOneProblem();
   const Solution sol = Solve(p);
   ASSERT_EQ(sol.status, Status::Solved) << sol.message;
   EXPECT_NEAR(sol.cert.primal_obj, 1.0, 1e-7);
@@ -186,12 +191,7 @@ TEST(Solver, InvalidInputIsReported) {
 }
 
 TEST(Solver, VerifierRejectsTamperedCertificates) {
-  ConicProblem p;
-  p.cones = {{ConeKind::PSD, 1}};
-  p.c = Eigen::VectorXd::Ones(1);
-  p.A0.Add(0, 0, 0, 1.0);
-  p.A.resize(1);
-  p.A[0].Add(0, 0, 0, 1.0);
+  const ConicProblem p = OneByOneProblem();
   Solution sol = Solve(p);
   ASSERT_EQ(sol.status, Status::Solved);
   std::string why;

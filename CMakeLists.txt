@@ -26,9 +26,11 @@ find_package(LAPACK REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(NLopt 2.7 REQUIRED)
 
 add_subdirectory(sdp)
 add_subdirectory(bnb)
+add_subdirectory(problems)
 add_subdirectory(tools)
 
 if(CERTIGEO_BUILD_TESTS)

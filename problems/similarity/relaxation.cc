@@ -1,0 +1,114 @@
+#include "problems/similarity/relaxation.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace certigeo::similarity {
+
+void AddOrbitopeMap(int block, int first_var, std::vector<sdp::SparseBlockMatrix>* A) {
+  // L(A) of Eq. 13, entry by entry: for a_rc, the (row, col, coef) of its upper-triangle terms.
+  struct Term { int row, col; double coef; };
+  const std::vector<Term> terms[9] = {
+      /*a11*/ {{0, 0, 1}, {1, 1, 1}, {2, 2, -1}, {3, 3, -1}},
+      /*a12*/ {{0, 3, -1}, {1, 2, 1}},
+      /*a13*/ {{0, 2, 1}, {1, 3, 1}},
+      /*a21*/ {{0, 3, 1}, {1, 2, 1}},
+      /*a22*/ {{0, 0, 1}, {1, 1, -1}, {2, 2, 1}, {3, 3, -1}},
+      /*a23*/ {{0, 1, -1}, {2, 3, 1}},
+      /*a31*/ {{0, 2, -1}, {1, 3, 1}},
+      /*a32*/ {{0, 1, 1}, {2, 3, 1}},
+      /*a33*/ {{0, 0, 1}, {1, 1, -1}, {2, 2, -1}, {3, 3, 1}},
+  };
+  for (int k = 0; k < 9; ++k) {
+    for (const Term& term : terms[k]) (*A)[first_var + k].Add(block, term.row, term.col, term.coef);
+  }
+}
+
+std::vector<double> BigM(const SimilarityData& data, const std::vector<int>& anchors) {
+  // With inlier k: ||S u_i + t - v_i|| <= ||S (u_i - u_k)|| + eps + ||v_k - v_i||, and
+  // ||S x|| <= alpha |x| <= scale_max |x| on the relaxed set (S/alpha in conv SO(3)).
+  const int n = data.size();
+  std::vector<double> m(n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    double best = anchors.empty() ? 0.0 : std::numeric_limits<double>::infinity();
+    auto term = [&](int k) {
+      return data.scale_max * (data.source[i] - data.source[k]).norm() +
+             (data.target[i] - data.target[k]).norm();
+    };
+    if (anchors.empty()) {
+      for (int k = 0; k < n; ++k) best = std::max(best, term(k));
+    } else {
+      for (int k : anchors) best = std::min(best, term(k));
+    }
+    m[i] = best * (1.0 + 1e-9) + 1e-12;  // round-off margin: M must never cut a true solution
+  }
+  return m;
+}
+
+sdp::ConicProblem BuildRelaxation(const SimilarityData& data, const std::vector<bnb::Fix>& state,
+                                  const RelaxationOptions& options, RelaxationLayout* layout) {
+  const int n = data.size();
+  layout->z_var.assign(n, -1);
+  int m = 13;
+  std::vector<int> inliers;
+  for (int i = 0; i < n; ++i) {
+    if (state[i] == bnb::Fix::Free) layout->z_var[i] = m++;
+    if (state[i] == bnb::Fix::Zero) inliers.push_back(i);
+  }
+  const std::vector<double> big_m = BigM(data, inliers);
+  const double global_m = [&] {
+    double g = 0.0;
+    for (double v : big_m) g = std::max(g, v);
+    return (g + data.epsilon) * (g + data.epsilon);
+  }();
+
+  sdp::ConicProblem p;
+  p.A.resize(m);
+  p.c = Eigen::VectorXd::Zero(m);
+  int block = 0;
+  if (options.use_lmi) {
+    p.cones.push_back({sdp::ConeKind::PSD, 4});
+    AddOrbitopeMap(block, layout->s_var, &p.A);
+    for (int d = 0; d < 4; ++d) p.A[layout->alpha_var].Add(block, d, d, 1.0);
+    ++block;
+  }
+  // Box rows: alpha - smin, smax - alpha, z, 1 - z.
+  const int nfree = m - 13;
+  const int lp = block++;
+  p.cones.push_back({sdp::ConeKind::Nonnegative, 2 + 2 * nfree});
+  p.A[layout->alpha_var].Add(lp, 0, 0, 1.0);
+  p.A0.Add(lp, 0, 0, data.scale_min);
+  p.A[layout->alpha_var].Add(lp, 1, 1, -1.0);
+  p.A0.Add(lp, 1, 1, -data.scale_max);
+  for (int k = 0; k < nfree; ++k) {
+    p.A[13 + k].Add(lp, 2 + 2 * k, 2 + 2 * k, 1.0);
+    p.A[13 + k].Add(lp, 3 + 2 * k, 3 + 2 * k, -1.0);
+    p.A0.Add(lp, 3 + 2 * k, 3 + 2 * k, -1.0);
+    p.c[13 + k] = 1.0;
+  }
+  // Residual cones.
+  const bool faithful = options.formulation == Formulation::Faithful;
+  for (int i = 0; i < n; ++i) {
+    if (state[i] == bnb::Fix::One) continue;
+    const int b = block++;
+    // Row/column where the residual r_i = S u_i + t - v_i sits, and where the radius sits.
+    const int radius = faithful ? 3 : 0;
+    auto res_entry = [&](int r) { return faithful ? std::pair{r, 3} : std::pair{r + 1, r + 1}; };
+    p.cones.push_back({faithful ? sdp::ConeKind::PSD : sdp::ConeKind::SecondOrder, 4});
+    for (int r = 0; r < 3; ++r) {
+      const auto [row, col] = res_entry(r);
+      for (int c = 0; c < 3; ++c) p.A[layout->s_var + 3 * r + c].Add(b, row, col, data.source[i][c]);
+      p.A[layout->t_var + r].Add(b, row, col, 1.0);
+      p.A0.Add(b, row, col, data.target[i][r]);
+      if (faithful) p.A0.Add(b, r, r, -1.0);
+    }
+    p.A0.Add(b, radius, radius, faithful ? -data.epsilon * data.epsilon : -data.epsilon);
+    if (layout->z_var[i] >= 0) {
+      p.A[layout->z_var[i]].Add(b, radius, radius, faithful ? global_m : big_m[i]);
+    }
+  }
+  p.Normalize();
+  return p;
+}
+
+}  // namespace certigeo::similarity

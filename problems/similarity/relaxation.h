@@ -1,0 +1,50 @@
+// certigeo::similarity — the SDP relaxation of a branch-and-bound node (LMI form).
+//
+// Variables y = (S row-major (9), t (3), alpha (1), z_f for the free points).  Minimize
+// sum z_f subject to
+//   alpha I4 + L(S) >= 0             scaled-rotation LMI (Prop. 5.5), unless use_lmi is false
+//   scale_min <= alpha <= scale_max
+//   0 <= z_f <= 1
+//   PerPointBigM: (eps + M_i z_i, S u_i + t - v_i) in SOC(4)      for free i,
+//                 (eps,           S u_i + t - v_i) in SOC(4)      for fixed inliers;
+//   Faithful:     [I3, r_i; r_i', eps^2 + M z_i] >= 0 with one global M (the paper's Eq. 8).
+// Fixed outliers contribute nothing.  Every true similarity with scale in range that makes the
+// node's fixed inliers inliers (and has at least one inlier) is feasible with z_i = 0 for its
+// inliers and 1 for the rest, so the optimum is a lower bound on the node's free outliers.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "bnb/node.h"
+#include "problems/similarity/similarity_data.h"
+#include "sdp/problem.h"
+
+namespace certigeo::similarity {
+
+/// The scaled-rotation LMI map L of the paper's Eq. 13 applied to a 3x3 matrix (row-major
+/// coefficients): returns, for each entry a_rc, the 4x4 symmetric coefficient matrix's upper
+/// triangle entries.
+void AddOrbitopeMap(int block, int first_var, std::vector<sdp::SparseBlockMatrix>* A);
+
+struct RelaxationLayout {
+  int s_var = 0;                ///< S(r,c) is y[s_var + 3r + c]
+  int t_var = 9;
+  int alpha_var = 12;
+  std::vector<int> z_var;       ///< per point: index of its z, or -1 when fixed
+};
+
+struct RelaxationOptions {
+  Formulation formulation = Formulation::PerPointBigM;
+  bool use_lmi = true;
+};
+
+/// Per-point big-M constants M_i: a bound on ||s R u_i + t - v_i|| - eps for every similarity
+/// with scale <= scale_max that has an inlier in `anchors` (all points when empty).
+std::vector<double> BigM(const SimilarityData& data, const std::vector<int>& anchors);
+
+/// Builds the relaxation of `node` (state: Zero = inlier, One = outlier).
+sdp::ConicProblem BuildRelaxation(const SimilarityData& data, const std::vector<bnb::Fix>& state,
+                                  const RelaxationOptions& options, RelaxationLayout* layout);
+
+}  // namespace certigeo::similarity

@@ -1,0 +1,110 @@
+#include "problems/similarity/similarity_data.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+
+namespace certigeo::similarity {
+
+namespace {
+
+// Ratio of the second to the largest singular value of the centred point cloud: ~0 when the
+// points lie on a line.
+double Spread(const Points& pts, const std::vector<int>& idx) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int i : idx) mean += pts[i];
+  mean /= static_cast<double>(idx.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int i : idx) cov += (pts[i] - mean) * (pts[i] - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  const Eigen::Vector3d ev = es.eigenvalues().cwiseMax(0.0);
+  if (!(ev[2] > 0.0)) return 0.0;
+  return std::sqrt(ev[1] / ev[2]);
+}
+
+}  // namespace
+
+bool SimilarityData::Validate(std::string* why) const {
+  std::string local;
+  if (!why) why = &local;
+  if (source.size() != target.size()) {
+    *why = "source has " + std::to_string(source.size()) + " points but target has " +
+           std::to_string(target.size());
+    return false;
+  }
+  if (source.size() < 3) {
+    *why = "a similarity needs at least 3 point pairs, got " + std::to_string(source.size());
+    return false;
+  }
+  for (size_t i = 0; i < source.size(); ++i) {
+    if (!source[i].allFinite() || !target[i].allFinite()) {
+      *why = "point pair " + std::to_string(i) + " has a non-finite coordinate";
+      return false;
+    }
+  }
+  if (!(epsilon > 0.0) || !std::isfinite(epsilon)) {
+    *why = "epsilon must be positive and finite";
+    return false;
+  }
+  if (!(scale_min > 0.0) || !(scale_max >= scale_min) || !std::isfinite(scale_max)) {
+    *why = "scale range must satisfy 0 < scale_min <= scale_max < inf";
+    return false;
+  }
+  std::vector<int> all(source.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  if (Spread(source, all) < 1e-9) {
+    *why = "source points are collinear (or coincident): the rotation is undetermined";
+    return false;
+  }
+  return true;
+}
+
+std::vector<double> Residuals(const SimilarityData& data, const SimilarityModel& model) {
+  std::vector<double> r(data.source.size());
+  for (size_t i = 0; i < r.size(); ++i) r[i] = (model.Apply(data.source[i]) - data.target[i]).norm();
+  return r;
+}
+
+std::vector<int> InlierSet(const SimilarityData& data, const SimilarityModel& model) {
+  std::vector<int> in;
+  for (size_t i = 0; i < data.source.size(); ++i) {
+    if ((model.Apply(data.source[i]) - data.target[i]).norm() <= data.epsilon) {
+      in.push_back(static_cast<int>(i));
+    }
+  }
+  return in;
+}
+
+bool FitSimilarity(const SimilarityData& data, const std::vector<int>& idx, SimilarityModel* out) {
+  if (idx.size() < 3 || Spread(data.source, idx) < 1e-9) return false;
+  Eigen::Matrix3Xd src(3, idx.size()), dst(3, idx.size());
+  for (size_t k = 0; k < idx.size(); ++k) {
+    src.col(static_cast<Eigen::Index>(k)) = data.source[idx[k]];
+    dst.col(static_cast<Eigen::Index>(k)) = data.target[idx[k]];
+  }
+  const Eigen::Matrix4d T = Eigen::umeyama(src, dst, /*with_scaling=*/true);
+  const Eigen::Matrix3d sR = T.topLeftCorner<3, 3>();
+  const double s = std::cbrt(sR.determinant());
+  if (!(s > 0.0) || !std::isfinite(s)) return false;
+  out->R = sR / s;
+  out->scale = std::clamp(s, data.scale_min, data.scale_max);
+  // With a clamped scale, the best translation is the centroid difference.
+  out->t = dst.rowwise().mean() - out->scale * out->R * src.rowwise().mean();
+  return true;
+}
+
+SimilarityModel ProjectToSimilarity(const Eigen::Matrix3d& S, const Eigen::Vector3d& t,
+                                    double scale_min, double scale_max) {
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  SimilarityModel m;
+  m.R = svd.matrixU() * D * svd.matrixV().transpose();
+  m.scale = std::clamp(svd.singularValues().mean(), scale_min, scale_max);
+  m.t = t;
+  return m;
+}
+
+}  // namespace certigeo::similarity

@@ -1,0 +1,155 @@
+#include "problems/similarity/solve_similarity.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "bnb/branch_and_bound.h"
+#include "problems/similarity/incumbent_search.h"
+#include "sdp/solver.h"
+
+namespace certigeo::similarity {
+
+bool RefineOnInliers(const SimilarityData& data, const std::vector<int>& inliers,
+                     SimilarityModel* out) {
+  if (inliers.size() < 3) return false;
+  // min tau s.t. (tau, stacked residuals) in SOC, alpha I4 + L(S) >= 0, scale range.
+  const int k = static_cast<int>(inliers.size());
+  const int tau = 13;
+  sdp::ConicProblem p;
+  p.A.resize(14);
+  p.c = Eigen::VectorXd::Zero(14);
+  p.c[tau] = 1.0;
+  p.cones = {{sdp::ConeKind::PSD, 4}, {sdp::ConeKind::Nonnegative, 2},
+             {sdp::ConeKind::SecondOrder, 1 + 3 * k}};
+  AddOrbitopeMap(0, 0, &p.A);
+  for (int d = 0; d < 4; ++d) p.A[12].Add(0, d, d, 1.0);
+  p.A[12].Add(1, 0, 0, 1.0);
+  p.A0.Add(1, 0, 0, data.scale_min);
+  p.A[12].Add(1, 1, 1, -1.0);
+  p.A0.Add(1, 1, 1, -data.scale_max);
+  p.A[tau].Add(2, 0, 0, 1.0);
+  for (int q = 0; q < k; ++q) {
+    const Eigen::Vector3d& u = data.source[inliers[q]];
+    const Eigen::Vector3d& v = data.target[inliers[q]];
+    for (int r = 0; r < 3; ++r) {
+      const int row = 1 + 3 * q + r;
+      for (int c = 0; c < 3; ++c) p.A[3 * r + c].Add(2, row, row, u[c]);
+      p.A[9 + r].Add(2, row, row, 1.0);
+      p.A0.Add(2, row, row, v[r]);
+    }
+  }
+  p.Normalize();
+  const sdp::Solution sol = sdp::Solve(p);
+  if (!sdp::IsOptimal(sol.status)) return false;
+  Eigen::Matrix3d S;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) S(r, c) = sol.y[3 * r + c];
+  }
+  *out = ProjectToSimilarity(S, Eigen::Vector3d(sol.y[9], sol.y[10], sol.y[11]), data.scale_min,
+                             data.scale_max);
+  // Re-centre the translation for the projected S (least squares given s R).
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int i : inliers) mean += data.target[i] - out->scale * (out->R * data.source[i]);
+  out->t = mean / static_cast<double>(k);
+  return true;
+}
+
+namespace {
+
+const char* StatusName(bnb::Status s) {
+  switch (s) {
+    case bnb::Status::Optimal: return "optimal";
+    case bnb::Status::GapReached: return "gap_reached";
+    case bnb::Status::NodeLimit: return "node_limit";
+    case bnb::Status::TimeLimit: return "time_limit";
+    case bnb::Status::Infeasible: return "infeasible";
+    case bnb::Status::Aborted: return "aborted";
+    case bnb::Status::NumericalTrouble: return "numerical_trouble";
+    case bnb::Status::InvalidInput: return "invalid_input";
+  }
+  return "?";
+}
+
+bool KeepsAll(const SimilarityData& data, const SimilarityModel& m, const std::vector<int>& in) {
+  for (int i : in) {
+    if ((m.Apply(data.source[i]) - data.target[i]).norm() > data.epsilon) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+SolveResult SolveSimilarity(const SimilarityData& data, const SolveOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  SolveResult res;
+  std::string why;
+  if (!data.Validate(&why)) {
+    res.status = "invalid_input";
+    res.message = why;
+    return res;
+  }
+  const int n = data.size();
+  // Incumbent: plain RANSAC, then the scale-guided search; keep the larger consensus.
+  RansacOptions ro;
+  ro.seed = options.seed;
+  Candidate best = RansacSimilarity(data, ro);
+  {
+    ScaleBounds bounds(data);
+    const std::vector<std::uint8_t> all(n, 1);
+    Candidate guided = GuidedSearch(data, bounds, all, 32, 64, options.seed + 1);
+    if (guided.inliers.size() > best.inliers.size()) best = std::move(guided);
+  }
+  res.ransac_inliers = static_cast<int>(best.inliers.size());
+
+  SimilarityModule module(data, options.module);
+  std::optional<bnb::Incumbent<SimilarityModel>> initial;
+  if (!best.inliers.empty()) {
+    bnb::Incumbent<SimilarityModel> inc;
+    inc.model = best.model;
+    inc.assignment.assign(n, 1);
+    for (int i : best.inliers) inc.assignment[i] = 0;
+    inc.objective = n - static_cast<double>(best.inliers.size());
+    initial = std::move(inc);
+  }
+  bnb::Options bo;
+  bo.time_limit_s = options.time_limit_s;
+  bo.num_threads = options.num_threads;
+  bo.max_nodes = options.max_nodes;
+  const bnb::Report<SimilarityModel> report = bnb::Solve(module, bo, initial);
+  res.bnb_status = report.status;
+  res.nodes = report.stats.nodes_explored;
+  res.preprocess_fixings = static_cast<int>(report.stats.fixings_preprocess);
+  res.sdp_solves = module.sdp_solves();
+  res.sdp_failures = module.sdp_failures();
+  res.upper_bound = std::isfinite(report.lower_bound)
+                        ? n - static_cast<int>(std::ceil(report.lower_bound - 1e-9))
+                        : n;
+  if (report.incumbent) {
+    res.certified_model = report.incumbent->model;
+    res.inliers = InlierSet(data, res.certified_model);
+  }
+  res.num_inliers = static_cast<int>(res.inliers.size());
+  res.model = res.certified_model;
+  if (options.refine && res.num_inliers >= 3) {
+    SimilarityModel refined;
+    if (RefineOnInliers(data, res.inliers, &refined) && KeepsAll(data, refined, res.inliers)) {
+      res.model = refined;
+    } else if (FitSimilarity(data, res.inliers, &refined) && KeepsAll(data, refined, res.inliers)) {
+      res.model = refined;
+    }
+  }
+  // The final model's inlier set can only grow past the certified one if the bound allows it.
+  res.inliers = InlierSet(data, res.model);
+  res.num_inliers = static_cast<int>(res.inliers.size());
+  res.residuals = Residuals(data, res.model);
+  const bool closed = report.IsOptimal() && res.num_inliers >= res.upper_bound;
+  res.status = closed ? "optimal" : StatusName(report.status);
+  if (!closed && report.IsOptimal()) {
+    res.status = "numerical_trouble";
+    res.message = "search closed but the final inlier set does not reach the bound";
+  }
+  res.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return res;
+}
+
+}  // namespace certigeo::similarity

@@ -1,0 +1,198 @@
+// The similarity module end to end: planted outliers, bound validity, formulations, bad input.
+#include <algorithm>
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include "problems/similarity/incumbent_search.h"
+#include "problems/similarity/relaxation.h"
+#include "problems/similarity/similarity_module.h"
+#include "problems/similarity/solve_similarity.h"
+#include "sdp/solver.h"
+#include "tests/similarity/scene.h"
+
+namespace certigeo::similarity {
+namespace {
+
+using testing::PlantedScene;
+using testing::TestRng;
+
+SolveOptions SerialOptions() {
+  SolveOptions o;
+  o.num_threads = 1;
+  o.time_limit_s = 60.0;
+  return o;
+}
+
+TEST(SimilarityOrbitope, RotationsSatisfyTheLmiAndScaledOnesDoNot) {
+  auto rng = TestRng();
+  for (int trial = 0; trial < 50; ++trial) {
+    const SimilarityModel m = testing::RandomSimilarity(rng);
+    std::vector<sdp::SparseBlockMatrix> A(9);
+    AddOrbitopeMap(0, 0, &A);
+    auto lmi = [&](const Eigen::Matrix3d& R, double alpha) {
+      Eigen::Matrix4d M = alpha * Eigen::Matrix4d::Identity();
+      for (int k = 0; k < 9; ++k) {
+        for (const auto& e : A[k].parts[0].entries) {
+          M(e.row, e.col) += R(k / 3, k % 3) * e.value;
+          if (e.row != e.col) M(e.col, e.row) += R(k / 3, k % 3) * e.value;
+        }
+      }
+      return Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(M).eigenvalues().minCoeff();
+    };
+    EXPECT_GE(lmi(m.R, 1.0), -1e-12);
+    EXPECT_GE(lmi(m.scale * m.R, m.scale), -1e-12 * m.scale);
+    EXPECT_LT(lmi(1.1 * m.R, 1.0), -1e-3);  // outside conv SO(3)
+  }
+}
+
+TEST(SimilaritySolve, PlantedOutliersAreFoundAndCertified) {
+  auto rng = TestRng();
+  for (double ratio : {0.15, 0.45, 0.75}) {
+    for (int n : {30, 50}) {
+      const auto scene = PlantedScene(rng, n, ratio);
+      const SolveResult r = SolveSimilarity(scene.data, SerialOptions());
+      ASSERT_EQ(r.status, "optimal") << n << " " << ratio << " " << r.message;
+      EXPECT_EQ(r.inliers, scene.inliers) << n << " " << ratio;
+      EXPECT_EQ(r.upper_bound, r.num_inliers);
+      for (int i : r.inliers) EXPECT_LE(r.residuals[i], scene.data.epsilon);
+      EXPECT_LT((r.model.R - scene.truth.R).norm(), 0.05);
+      EXPECT_NEAR(r.model.scale, scene.truth.scale, 0.05 * scene.truth.scale);
+    }
+  }
+}
+
+// Exhaustive minimal samples: a lower bound on the optimum any certified answer must reach.
+int ExhaustiveTripleConsensus(const SimilarityData& d) {
+  int best = 0;
+  for (int a = 0; a < d.size(); ++a) {
+    for (int b = a + 1; b < d.size(); ++b) {
+      for (int c = b + 1; c < d.size(); ++c) {
+        Candidate cand;
+        if (!FitSimilarity(d, {a, b, c}, &cand.model)) continue;
+        cand.inliers = InlierSet(d, cand.model);
+        LocalOptimize(d, &cand);
+        best = std::max(best, static_cast<int>(cand.inliers.size()));
+      }
+    }
+  }
+  return best;
+}
+
+TEST(SimilaritySolve, NeverBelowExhaustiveSearchOnSmallScenes) {
+  // Adversarial: outliers sit at 1.6 epsilon from the true model, so pairwise bounds prune
+  // little and some inlier sets are feasible or not by a hair.  Every answer must be at least
+  // the exhaustive-sample consensus and within its own bound; "optimal" must never be wrong.
+  auto rng = TestRng();
+  int certified = 0;
+  const int trials = 5;
+  for (int trial = 0; trial < trials; ++trial) {
+    auto scene = PlantedScene(rng, 12, 0.4);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int i = static_cast<int>(scene.inliers.size()); i < 12; ++i) {
+      scene.data.target[i] = scene.truth.Apply(scene.data.source[i]) +
+                             Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized() * 0.08;
+    }
+    const int exhaustive = ExhaustiveTripleConsensus(scene.data);
+    const SolveResult r = SolveSimilarity(scene.data, SerialOptions());
+    EXPECT_GE(r.num_inliers, exhaustive) << trial;
+    EXPECT_GE(r.upper_bound, r.num_inliers) << trial;
+    for (int i : r.inliers) EXPECT_LE(r.residuals[i], scene.data.epsilon);
+    if (r.status == "optimal") {
+      ++certified;
+      EXPECT_EQ(r.upper_bound, r.num_inliers);
+    } else {
+      EXPECT_EQ(r.status, "numerical_trouble") << trial << " " << r.message;
+    }
+  }
+  EXPECT_GE(certified, trials / 2) << "certified " << certified << " of " << trials;
+}
+
+TEST(SimilarityModule, BoundsNeverExceedTheGroundTruthOnConsistentNodes) {
+  // For nodes whose fixings agree with the planted labelling, every bound must stay at or below
+  // the planted outlier count (a valid bound may never cut the true solution).
+  auto rng = TestRng();
+  for (int trial = 0; trial < 6; ++trial) {
+    const auto scene = PlantedScene(rng, 20, 0.5);
+    const int truth_outliers = 20 - static_cast<int>(scene.inliers.size());
+    for (Formulation f : {Formulation::PerPointBigM, Formulation::Faithful}) {
+      ModuleOptions mo;
+      mo.relaxation.formulation = f;
+      SimilarityModule module(scene.data, mo);
+      std::uniform_int_distribution<int> pick(0, 2);
+      for (int k = 0; k < 10; ++k) {
+        bnb::Node node;
+        node.state.assign(20, bnb::Fix::Free);
+        for (int i = 0; i < 20; ++i) {
+          const bool in = std::binary_search(scene.inliers.begin(), scene.inliers.end(), i);
+          if (pick(rng) == 0) node.state[i] = in ? bnb::Fix::Zero : bnb::Fix::One;
+        }
+        const auto ev = module.Evaluate(node);
+        ASSERT_EQ(ev.status, bnb::BoundStatus::Valid);
+        EXPECT_LE(ev.lower_bound, truth_outliers + 1e-6) << trial << " " << k;
+        if (ev.incumbent) {
+          EXPECT_GE(ev.incumbent->objective, ev.lower_bound - 1e-6);
+        }
+      }
+    }
+  }
+}
+
+TEST(SimilaritySolve, StructuredOutliersFromASecondSimilarity) {
+  auto rng = TestRng();
+  auto scene = PlantedScene(rng, 40, 0.5);  // 20 inliers of the truth
+  const SimilarityModel other = testing::RandomSimilarity(rng);
+  for (int i = 20; i < 30; ++i) scene.data.target[i] = other.Apply(scene.data.source[i]);
+  const SolveResult r = SolveSimilarity(scene.data, SerialOptions());
+  ASSERT_EQ(r.status, "optimal");
+  EXPECT_EQ(r.inliers, scene.inliers);
+}
+
+TEST(SimilaritySolve, FormulationsAgree) {
+  auto rng = TestRng();
+  const auto scene = PlantedScene(rng, 16, 0.5);
+  for (bool lmi : {true, false}) {
+    for (Formulation f : {Formulation::PerPointBigM, Formulation::Faithful}) {
+      SolveOptions o = SerialOptions();
+      o.module.relaxation.use_lmi = lmi;
+      o.module.relaxation.formulation = f;
+      o.module.use_scale_bounds = false;  // the SDP alone must carry the proof
+      const SolveResult r = SolveSimilarity(scene.data, o);
+      ASSERT_EQ(r.status, "optimal") << lmi << " " << static_cast<int>(f);
+      EXPECT_EQ(r.inliers, scene.inliers);
+    }
+  }
+}
+
+TEST(SimilaritySolve, BadInputIsRejected) {
+  SimilarityData d;
+  d.source = {{0, 0, 0}, {1, 0, 0}};
+  d.target = d.source;
+  EXPECT_EQ(SolveSimilarity(d, SolveOptions()).status, "invalid_input");
+  d.source.push_back({2, 0, 0});  // collinear
+  d.target.push_back({2, 0, 0});
+  SolveResult r = SolveSimilarity(d, SolveOptions());
+  EXPECT_EQ(r.status, "invalid_input");
+  EXPECT_NE(r.message.find("collinear"), std::string::npos);
+  d.source[2] = {0, 1, 0};
+  d.target.pop_back();
+  EXPECT_EQ(SolveSimilarity(d, SolveOptions()).status, "invalid_input");
+  d.target.push_back({std::nan(""), 0, 0});
+  EXPECT_EQ(SolveSimilarity(d, SolveOptions()).status, "invalid_input");
+}
+
+TEST(SimilaritySolve, ResultDoesNotDependOnThreadCount) {
+  auto rng = TestRng();
+  const auto scene = PlantedScene(rng, 40, 0.6);
+  SolveOptions one = SerialOptions();
+  SolveOptions two = SerialOptions();
+  two.num_threads = 2;
+  const SolveResult a = SolveSimilarity(scene.data, one);
+  const SolveResult b = SolveSimilarity(scene.data, two);
+  EXPECT_EQ(a.inliers, b.inliers);
+  EXPECT_EQ(a.nodes, b.nodes);
+  EXPECT_EQ(a.upper_bound, b.upper_bound);
+}
+
+}  // namespace
+}  // namespace certigeo::similarity

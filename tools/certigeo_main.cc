@@ -7,6 +7,7 @@ int main(int argc, char** argv) {
   CLI::App app{"certigeo: robust geometric vision solved to a certified global optimum"};
   app.require_subcommand(1);
   int exit_code = certigeo::cli::kExitCertified;
+  certigeo::cli::RegisterSolveCommand(&app, &exit_code);
   certigeo::cli::RegisterSdpCommand(&app, &exit_code);
   certigeo::cli::RegisterBenchCommand(&app, &exit_code);
   try {

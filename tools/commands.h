@@ -14,6 +14,9 @@ constexpr int kExitCertified = 0;
 constexpr int kExitUncertified = 1;
 constexpr int kExitBadInput = 2;
 
+/// Registers `certigeo solve` (problem files in JSON).
+void RegisterSolveCommand(CLI::App* app, int* exit_code);
+
 /// Registers `certigeo sdp`; *exit_code is set when it runs.
 void RegisterSdpCommand(CLI::App* app, int* exit_code);
 /// Registers `certigeo bench` (subcommand `sdp`); *exit_code is set when it runs.

@@ -30,6 +30,7 @@ find_package(NLopt 2.7 REQUIRED)
 
 add_subdirectory(sdp)
 add_subdirectory(bnb)
+add_subdirectory(io)
 add_subdirectory(problems)
 add_subdirectory(tools)
 

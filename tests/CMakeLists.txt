@@ -15,6 +15,7 @@ endfunction()
 
 certigeo_test_folder(certigeo_sdp_tests sdp certigeo_sdp)
 certigeo_test_folder(certigeo_bnb_tests bnb certigeo_bnb)
+certigeo_test_folder(certigeo_io_tests io certigeo_io)
 
 # CLI tests run the real binary.
 certigeo_test_folder(certigeo_cli_tests cli nlohmann_json::nlohmann_json)

@@ -8,6 +8,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = certigeo::cli::kExitCertified;
   certigeo::cli::RegisterSolveCommand(&app, &exit_code);
+  certigeo::cli::RegisterRegisterGpsCommand(&app, &exit_code);
   certigeo::cli::RegisterSdpCommand(&app, &exit_code);
   certigeo::cli::RegisterBenchCommand(&app, &exit_code);
   try {

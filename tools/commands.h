@@ -14,12 +14,17 @@ constexpr int kExitCertified = 0;
 constexpr int kExitUncertified = 1;
 constexpr int kExitBadInput = 2;
 
+/// Registers `certigeo register-gps` (COLMAP model + GPS CSV).
+void RegisterRegisterGpsCommand(CLI::App* app, int* exit_code);
+
 /// Registers `certigeo solve` (problem files in JSON).
 void RegisterSolveCommand(CLI::App* app, int* exit_code);
 
 /// Registers `certigeo sdp`; *exit_code is set when it runs.
 void RegisterSdpCommand(CLI::App* app, int* exit_code);
-/// Registers `certigeo bench` (subcommand `sdp`); *exit_code is set when it runs.
+/// Registers `certigeo bench` (subcommands `sdp`, `similarity`); *exit_code is set when it runs.
 void RegisterBenchCommand(CLI::App* app, int* exit_code);
+/// Adds `similarity` to the `bench` app (called by RegisterBenchCommand).
+void RegisterBenchSimilarityCommand(CLI::App* bench, int* exit_code);
 
 }  // namespace certigeo::cli

@@ -10,7 +10,7 @@
 namespace certigeo::similarity {
 
 bool RefineOnInliers(const SimilarityData& data, const std::vector<int>& inliers,
-                     SimilarityModel* out) {
+                     SimilarityModel* out, double* relaxed_cost) {
   if (inliers.size() < 3) return false;
   // min tau s.t. (tau, stacked residuals) in SOC, alpha I4 + L(S) >= 0, scale range.
   const int k = static_cast<int>(inliers.size());
@@ -47,10 +47,20 @@ bool RefineOnInliers(const SimilarityData& data, const std::vector<int>& inliers
   }
   *out = ProjectToSimilarity(S, Eigen::Vector3d(sol.y[9], sol.y[10], sol.y[11]), data.scale_min,
                              data.scale_max);
+  if (relaxed_cost) *relaxed_cost = sol.cert.safe_lower_bound * std::abs(sol.cert.safe_lower_bound);
   // Re-centre the translation for the projected S (least squares given s R).
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (int i : inliers) mean += data.target[i] - out->scale * (out->R * data.source[i]);
   out->t = mean / static_cast<double>(k);
+  auto cost = [&](const SimilarityModel& m) {
+    double c = 0.0;
+    for (int i : inliers) c += (m.Apply(data.source[i]) - data.target[i]).squaredNorm();
+    return c;
+  };
+  SimilarityModel closed_form;
+  if (FitSimilarity(data, inliers, &closed_form) && cost(closed_form) < cost(*out)) {
+    *out = closed_form;
+  }
   return true;
 }
 
@@ -133,8 +143,6 @@ SolveResult SolveSimilarity(const SimilarityData& data, const SolveOptions& opti
   if (options.refine && res.num_inliers >= 3) {
     SimilarityModel refined;
     if (RefineOnInliers(data, res.inliers, &refined) && KeepsAll(data, refined, res.inliers)) {
-      res.model = refined;
-    } else if (FitSimilarity(data, res.inliers, &refined) && KeepsAll(data, refined, res.inliers)) {
       res.model = refined;
     }
   }

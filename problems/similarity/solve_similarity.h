@@ -43,7 +43,10 @@ SolveResult SolveSimilarity(const SimilarityData& data, const SolveOptions& opti
 
 /// LMI-constrained least squares (paper Result 4.2): min sum_i ||S u_i + t - v_i||^2 over the
 /// given indices s.t. alpha I4 + L(S) >= 0, scale range; then projected to a true similarity.
+/// The relaxed optimum is a lower bound on the least-squares cost of every true similarity
+/// (*relaxed_cost, if given); its projection is compared with the closed-form Umeyama fit (the
+/// exact least-squares similarity up to the scale clamp) and the cheaper one is returned.
 bool RefineOnInliers(const SimilarityData& data, const std::vector<int>& inliers,
-                     SimilarityModel* out);
+                     SimilarityModel* out, double* relaxed_cost = nullptr);
 
 }  // namespace certigeo::similarity

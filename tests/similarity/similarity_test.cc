@@ -196,3 +196,35 @@ TEST(SimilaritySolve, ResultDoesNotDependOnThreadCount) {
 
 }  // namespace
 }  // namespace certigeo::similarity
+
+namespace certigeo::similarity {
+namespace {
+
+double SumSquares(const SimilarityData& d, const SimilarityModel& m, const std::vector<int>& idx) {
+  double s = 0.0;
+  for (int i : idx) s += (m.Apply(d.source[i]) - d.target[i]).squaredNorm();
+  return s;
+}
+
+TEST(SimilarityRefine, LmiLeastSquaresMatchesUmeyamaOnCleanData) {
+  // Result 4.2 of the paper: the LMI-constrained least squares is a relaxation, so its optimum
+  // is a lower bound on the cost of every similarity, Umeyama's included; the refined model is
+  // never worse than Umeyama's closed form.
+  auto rng = TestRng();
+  for (int trial = 0; trial < 5; ++trial) {
+    const auto scene = PlantedScene(rng, 30, 0.0);
+    SimilarityModel umeyama, refined;
+    ASSERT_TRUE(FitSimilarity(scene.data, scene.inliers, &umeyama));
+    double relaxed = 0.0;
+    ASSERT_TRUE(RefineOnInliers(scene.data, scene.inliers, &refined, &relaxed)) << trial;
+    const double a = SumSquares(scene.data, umeyama, scene.inliers);
+    const double b = SumSquares(scene.data, refined, scene.inliers);
+    EXPECT_LE(b, a * (1.0 + 1e-12) + 1e-15) << trial;
+    EXPECT_LE(relaxed, a * (1.0 + 1e-6)) << trial;
+    EXPECT_GT(relaxed, 0.5 * a) << trial;  // and not a vacuous bound
+    EXPECT_LT((refined.R - scene.truth.R).norm(), 0.05);
+  }
+}
+
+}  // namespace
+}  // namespace certigeo::similarity

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace certigeo::sdp::internal {
 
@@ -56,6 +57,140 @@ double MaxStepPsd(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D, Eigen::Mat
   eig->compute(S, Eigen::EigenvaluesOnly);
   if (eig->info() != Eigen::Success) return 0.0;
   const double lmin = eig->eigenvalues()[0];
+  return lmin < 0.0 ? -1.0 / lmin : kInfStep;
+}
+
+// Small blocks: the same operations as MaxStepPsd(L, D, work, eig) above, split so that MaxSteps
+// can bound every block before it pays for eigenvalues.
+void FormCongruenceSmall(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D,
+                         Eigen::MatrixXd* work) {
+  Eigen::MatrixXd& S = *work;
+  S = D;
+  L.triangularView<Eigen::Lower>().solveInPlace(S);
+  S.transposeInPlace();
+  L.triangularView<Eigen::Lower>().solveInPlace(S);
+}
+
+void CongruenceBounds(const Eigen::MatrixXd& S, double* lower, double* upper) {
+  // The eigensolver reads the lower triangle only; so do these bounds.
+  const Eigen::Index n = S.rows();
+  double lb = kInfStep, ub = kInfStep;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double r = 0.0;
+    for (Eigen::Index i = 0; i < j; ++i) r += std::abs(S(j, i));       // row j, left of diagonal
+    for (Eigen::Index i = j + 1; i < n; ++i) r += std::abs(S(i, j));   // column j, below
+    lb = std::min(lb, S(j, j) - r);
+    ub = std::min(ub, S(j, j));
+  }
+  *lower = lb;
+  *upper = ub;
+}
+
+double SmallestEigenvalueFormed(Eigen::MatrixXd* S, SmallEigWorkspace* ws) {
+  // Eigen's tridiagonal QR deflates when |e_i| <= eps sqrt(|d_i| + |d_i+1|), which is not scale
+  // invariant: for ||S|| >> 1 it keeps iterating far below round-off (most of the solve time on
+  // small problems), for ||S|| << 1 it stops early.  Scaling S by a power of two (exact) to
+  // norm ~1 makes the test the usual eps ||S||; the eigenvalue is scaled back exactly.
+  int expo = 0;
+  double amax = 0.0;
+  const Eigen::Index n = S->rows();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index i = j; i < n; ++i) amax = std::max(amax, std::abs((*S)(i, j)));
+  }
+  if (amax > 0.0 && std::isfinite(amax)) {
+    expo = std::ilogb(amax);
+    if (expo != 0) *S *= std::ldexp(1.0, -expo);
+  }
+  if (ws->use_tri) {
+    ws->tri.compute(*S);
+    ws->d = ws->tri.diagonal();
+    ws->e.head(n - 1) = ws->tri.subDiagonal();
+    const double lmin =
+        SmallestEigenvalueTridiagonal(static_cast<int>(n), ws->d.data(), ws->e.data());
+    return std::ldexp(lmin, expo);
+  }
+  ws->eig.compute(*S, Eigen::EigenvaluesOnly);
+  if (ws->eig.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
+  return std::ldexp(ws->eig.eigenvalues()[0], expo);
+}
+
+void SmallEigWorkspace::Allocate(int order) {
+  use_tri = order >= kTridiagNewtonMinDim;
+  if (use_tri) {
+    tri = Eigen::Tridiagonalization<Eigen::MatrixXd>(order);
+    d = Eigen::VectorXd::Zero(order);
+    e = Eigen::VectorXd::Zero(std::max(1, order));
+  } else {
+    eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(order);
+  }
+}
+
+double SmallestEigenvalueTridiagonal(int n, const double* d, double* e) {
+  if (n == 0) return kInfStep;
+  double tnorm = 0.0, lo = kInfStep, hi = kInfStep, emax2 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double el = i > 0 ? std::abs(e[i - 1]) : 0.0;
+    const double er = i + 1 < n ? std::abs(e[i]) : 0.0;
+    lo = std::min(lo, d[i] - el - er);           // Gershgorin
+    hi = std::min(hi, d[i]);                     // lambda_min <= every diagonal entry
+    tnorm = std::max(tnorm, std::abs(d[i]) + el + er);
+  }
+  for (int i = 0; i + 1 < n; ++i) {
+    e[i] *= e[i];
+    emax2 = std::max(emax2, e[i]);
+  }
+  if (!std::isfinite(tnorm)) return std::numeric_limits<double>::quiet_NaN();
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  const double pivmin = std::numeric_limits<double>::min() * std::max(1.0, emax2);
+  const double fudge = 2.0 * kEps * tnorm + 2.0 * pivmin;
+  lo -= fudge;
+  hi += fudge;
+  const double abstol = kEps * tnorm + pivmin;
+  // Safeguarded Newton on det(T - x I) from below the spectrum: for a polynomial with real
+  // roots, Newton started left of the smallest root increases monotonically to it.  The signs
+  // of the LDL' pivots (Sturm count, guarded as in LAPACK's dstebz) keep a bracket [lo, hi];
+  // a Newton step leaving it is replaced by bisection.
+  double x = lo;
+  for (int iter = 0; iter < 200; ++iter) {
+    const double tol = 4.0 * kEps * std::max(std::abs(lo), std::abs(hi)) + abstol;
+    if (hi - lo <= tol) return 0.5 * (lo + hi);
+    int count = 0;
+    double q = d[0] - x, dq = -1.0;
+    if (std::abs(q) < pivmin) q = -pivmin;
+    if (q <= 0.0) ++count;
+    double inv = 1.0 / q;
+    double g = dq * inv;                         // d/dx log |det(T - x I)|
+    for (int i = 1; i < n; ++i) {
+      const double r = e[i - 1] * inv;
+      dq = -1.0 + r * dq * inv;
+      q = d[i] - r - x;
+      if (std::abs(q) < pivmin) q = -pivmin;
+      if (q <= 0.0) ++count;
+      inv = 1.0 / q;
+      g += dq * inv;
+    }
+    if (count >= 1) {
+      hi = std::min(hi, x);
+    } else {
+      lo = std::max(lo, x);
+    }
+    double next = 0.5 * (lo + hi);
+    if (count == 0 && g < 0.0) {
+      const double step = -1.0 / g;
+      if (step <= tol) return x + step;
+      if (x + step < hi) next = x + step;
+    }
+    if (next <= lo || next >= hi) return 0.5 * (lo + hi);
+    x = next;
+  }
+  return 0.5 * (lo + hi);
+}
+
+double MaxStepPsd(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D, Eigen::MatrixXd* work,
+                  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>* eig, EigWorkspace* ws) {
+  if (L.rows() < kEigMinDim || ws->n != L.rows()) return MaxStepPsd(L, D, work, eig);
+  double lmin = 0.0;
+  if (!SmallestEigenvalueCongruence(L, D, work, ws, &lmin)) return 0.0;
   return lmin < 0.0 ? -1.0 / lmin : kInfStep;
 }
 

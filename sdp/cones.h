@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 
+#include "sdp/dense_la.h"
+
 namespace certigeo::sdp::internal {
 
 constexpr double kInfStep = std::numeric_limits<double>::infinity();
@@ -23,6 +25,38 @@ double MaxStepSecondOrder(const Eigen::Ref<const Eigen::VectorXd>& x,
 /// alpha = -1 / lambda_min(L^-1 D L^-T).  `work` (n x n) and `eig` are caller-owned scratch.
 double MaxStepPsd(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D, Eigen::MatrixXd* work,
                   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>* eig);
+
+/// Same, through LAPACK (dsygst + dsyevr for one eigenvalue) for blocks of order >=
+/// kEigMinDim when `ws` was allocated for that order; otherwise the overload above with `eig`.
+double MaxStepPsd(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D, Eigen::MatrixXd* work,
+                  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>* eig, EigWorkspace* ws);
+
+/// Order from which small blocks find lambda_min from Eigen's tridiagonalization and a Sturm /
+/// Newton iteration instead of Eigen's tridiagonal QR (19 of the 22 us of a 22 x 22 eigensolve).
+constexpr int kTridiagNewtonMinDim = 20;
+
+/// Scratch of the small-block step lengths, sized once for order n.
+struct SmallEigWorkspace {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;     // n < kTridiagNewtonMinDim
+  Eigen::Tridiagonalization<Eigen::MatrixXd> tri;         // n >= kTridiagNewtonMinDim
+  Eigen::VectorXd d, e;
+  bool use_tri = false;
+  void Allocate(int order);
+};
+
+/// Smallest eigenvalue of the symmetric tridiagonal matrix with diagonal d and subdiagonal e
+/// (e is overwritten by its squares), to the accuracy of bisection with tolerance
+/// 4 eps |lambda| + eps ||T||.
+double SmallestEigenvalueTridiagonal(int n, const double* d, double* e);
+
+/// The small-block MaxStepPsd in pieces, for callers that bound before they solve (same
+/// arithmetic as MaxStepPsd(L, D, work, eig)): S = L^-1 D L^-T into *work; Gershgorin lower and
+/// min-diagonal upper bounds of lambda_min(S) from its lower triangle; lambda_min(S) (NaN when
+/// the eigensolver fails; S is rescaled in place by a power of two).
+void FormCongruenceSmall(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D,
+                         Eigen::MatrixXd* work);
+void CongruenceBounds(const Eigen::MatrixXd& S, double* lower, double* upper);
+double SmallestEigenvalueFormed(Eigen::MatrixXd* S, SmallEigWorkspace* ws);
 
 /// det(x) = x0^2 - |x1|^2 for the second-order cone.
 double SocDet(const Eigen::Ref<const Eigen::VectorXd>& x);

@@ -5,7 +5,6 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 
 #include "sdp/compiled_problem.h"
 #include "sdp/cones.h"
@@ -19,7 +18,9 @@ struct BlockScaling {
   SocScaling soc;                           // SecondOrder: NT scaling
   Eigen::MatrixXd H;                        // SecondOrder: W^-2
   Eigen::MatrixXd work1, work2, work3;      // scratch
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
+  SmallEigWorkspace small_eig;                          // step lengths, small blocks
+  EigWorkspace eigws;                                   // step lengths, large blocks (LAPACK)
+  double step_lo_x = 0.0, step_lo_z = 0.0;  // MaxSteps: lower bounds of the block's steps
   Eigen::MatrixXd sub, tmp;                 // Schur scratch for vector cones
   Eigen::VectorXd v1, v2, v3;               // SOC scratch
 };

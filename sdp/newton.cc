@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sdp/dense_la.h"
 #include "sdp/ipm_state.h"
 #include "sdp/schur.h"
 
@@ -34,7 +35,11 @@ void IpmState::Allocate(const CompiledProblem& cp) {
       case ConeKind::PSD:
         sc.LX = sc.LZ = sc.Zinv = Eigen::MatrixXd::Zero(n, n);
         sc.work1 = sc.work2 = sc.work3 = Eigen::MatrixXd::Zero(n, n);
-        sc.eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(n);
+        if (n >= kEigMinDim) {
+          sc.eigws.Allocate(n);
+        } else {
+          sc.small_eig.Allocate(n);
+        }
         break;
       case ConeKind::Nonnegative:
         sc.h = Eigen::VectorXd::Zero(n);
@@ -73,14 +78,20 @@ namespace {
 // sym(A B C) into out, A, C symmetric; work is scratch.  Used for H(D) = sym(X D Z^-1).
 void SymTripleProduct(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& C,
                       Eigen::MatrixXd* work, Eigen::MatrixXd* out) {
-  work->noalias() = A * B;
-  out->noalias() = (*work) * C;
+  if (A.rows() >= kBlasMinDim) {
+    Gemm(false, false, 1.0, A, B, 0.0, work);
+    Gemm(false, false, 1.0, *work, C, 0.0, out);
+  } else {
+    work->noalias() = A * B;
+    out->noalias() = (*work) * C;
+  }
   *work = out->transpose();
   *out += *work;
   *out *= 0.5;
 }
 
 bool CholeskyLower(const Eigen::MatrixXd& A, Eigen::MatrixXd* L) {
+  if (A.rows() >= kCholMinDim) return CholeskyLowerLapack(A, L);
   *L = A;
   Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(*L);
   if (llt.info() != Eigen::Success) return false;
@@ -111,9 +122,13 @@ bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s) {
     switch (block.cone.kind) {
       case ConeKind::PSD: {
         if (!CholeskyLower(X, &sc.LX) || !CholeskyLower(Z, &sc.LZ)) return false;
-        sc.Zinv.setIdentity();
-        sc.LZ.triangularView<Eigen::Lower>().solveInPlace(sc.Zinv);
-        sc.LZ.triangularView<Eigen::Lower>().transpose().solveInPlace(sc.Zinv);
+        if (block.cone.dim >= kCholMinDim) {
+          if (!InverseFromCholeskyLower(sc.LZ, &sc.Zinv)) return false;
+        } else {
+          sc.Zinv.setIdentity();
+          sc.LZ.triangularView<Eigen::Lower>().solveInPlace(sc.Zinv);
+          sc.LZ.triangularView<Eigen::Lower>().transpose().solveInPlace(sc.Zinv);
+        }
         AddPsdSchur(block, X, sc.Zinv, &s->M, &sc.work1, &sc.work2);
         break;
       }
@@ -178,9 +193,15 @@ void FormComplementarityRhs(const CompiledProblem& cp, IpmState* s, double sigma
           G = -X;
         } else {
           // G = sym((sigma mu I - dXa dZa) Z^-1) - X
-          sc.work1.noalias() = s->dX_aff.blocks[k] * s->dZ_aff.blocks[k];
-          G.noalias() = -sc.work1 * sc.Zinv;
-          G.noalias() += sigma_mu * sc.Zinv;
+          if (block.cone.dim >= kBlasMinDim) {
+            Gemm(false, false, 1.0, s->dX_aff.blocks[k], s->dZ_aff.blocks[k], 0.0, &sc.work1);
+            G = sigma_mu * sc.Zinv;
+            Gemm(false, false, -1.0, sc.work1, sc.Zinv, 1.0, &G);
+          } else {
+            sc.work1.noalias() = s->dX_aff.blocks[k] * s->dZ_aff.blocks[k];
+            G.noalias() = -sc.work1 * sc.Zinv;
+            G.noalias() += sigma_mu * sc.Zinv;
+          }
           sc.work1 = G.transpose();
           G += sc.work1;
           G *= 0.5;
@@ -351,17 +372,48 @@ void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, Bl
   }
 }
 
+namespace {
+
+double StepFromEigenvalue(double lmin) {
+  if (!std::isfinite(lmin)) return 0.0;
+  return lmin < 0.0 ? -1.0 / lmin : kInfStep;
+}
+
+}  // namespace
+
 void MaxSteps(const CompiledProblem& cp, IpmState* s, const BlockMatrix& dX, const BlockMatrix& dZ,
               double* alpha_x, double* alpha_z) {
+  // Pass 1: exact steps of the vector cones and large PSD blocks; for small PSD blocks only
+  // S = L^-1 D L^-T and cheap bounds on its smallest eigenvalue (Gershgorin from below, the
+  // smallest diagonal entry from above), i.e. bounds lo <= step <= hi on the block's step.
+  // Pass 2: the eigenvalue of a small block is computed only if its lower bound is below the
+  // smallest upper bound: any other block cannot attain the minimum, so the result is the
+  // same as computing every block.
   double ax = 1e30;
   double az = 1e30;
+  bool any_small = false;
   for (size_t k = 0; k < cp.blocks.size(); ++k) {
     const auto& block = cp.blocks[k];
     auto& sc = s->scaling[k];
     switch (block.cone.kind) {
       case ConeKind::PSD:
-        ax = std::min(ax, MaxStepPsd(sc.LX, dX.blocks[k], &sc.work1, &sc.eig));
-        az = std::min(az, MaxStepPsd(sc.LZ, dZ.blocks[k], &sc.work1, &sc.eig));
+        if (block.cone.dim >= kEigMinDim) {
+          ax = std::min(ax, MaxStepPsd(sc.LX, dX.blocks[k], &sc.work1, &sc.small_eig.eig,
+                                       &sc.eigws));
+          az = std::min(az, MaxStepPsd(sc.LZ, dZ.blocks[k], &sc.work1, &sc.small_eig.eig,
+                                       &sc.eigws));
+        } else if (block.cone.dim > 0) {
+          any_small = true;
+          double lo = 0.0, hi = 0.0;
+          FormCongruenceSmall(sc.LX, dX.blocks[k], &sc.work1);
+          CongruenceBounds(sc.work1, &lo, &hi);
+          sc.step_lo_x = StepFromEigenvalue(lo);
+          ax = std::min(ax, StepFromEigenvalue(hi));
+          FormCongruenceSmall(sc.LZ, dZ.blocks[k], &sc.work2);
+          CongruenceBounds(sc.work2, &lo, &hi);
+          sc.step_lo_z = StepFromEigenvalue(lo);
+          az = std::min(az, StepFromEigenvalue(hi));
+        }
         break;
       case ConeKind::Nonnegative:
         ax = std::min(ax, MaxStepNonnegative(s->X.blocks[k].col(0), dX.blocks[k].col(0)));
@@ -372,6 +424,25 @@ void MaxSteps(const CompiledProblem& cp, IpmState* s, const BlockMatrix& dX, con
         az = std::min(az, MaxStepSecondOrder(s->Z.blocks[k].col(0), dZ.blocks[k].col(0)));
         break;
       case ConeKind::Zero: break;
+    }
+  }
+  if (any_small) {
+    // Margin: a skipped block's computed eigenvalue may differ from its bound by round-off.
+    constexpr double kMargin = 1.0 + 1e-9;
+    const double cut_x = ax, cut_z = az;
+    for (size_t k = 0; k < cp.blocks.size(); ++k) {
+      const auto& block = cp.blocks[k];
+      if (block.cone.kind != ConeKind::PSD || block.cone.dim >= kEigMinDim ||
+          block.cone.dim == 0) {
+        continue;
+      }
+      auto& sc = s->scaling[k];
+      if (!(sc.step_lo_x > cut_x * kMargin)) {
+        ax = std::min(ax, StepFromEigenvalue(SmallestEigenvalueFormed(&sc.work1, &sc.small_eig)));
+      }
+      if (!(sc.step_lo_z > cut_z * kMargin)) {
+        az = std::min(az, StepFromEigenvalue(SmallestEigenvalueFormed(&sc.work2, &sc.small_eig)));
+      }
     }
   }
   *alpha_x = ax;

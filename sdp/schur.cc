@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "sdp/dense_la.h"
+
 extern "C" {
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info);
 void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a, const int* lda,
@@ -32,7 +34,11 @@ void FormDenseProduct(const BlockCoef& coef, const Eigen::MatrixXd& X, const Eig
         XA->col(col).setZero();
       }
     }
-    G->noalias() = (*XA) * Zinv;
+    if (n >= kBlasMinDim) {
+      Gemm(false, false, 1.0, *XA, Zinv, 0.0, G);
+    } else {
+      G->noalias() = (*XA) * Zinv;
+    }
   } else {
     G->setZero();
     for (int col : coef.cols) G->noalias() += XA->col(col) * Zinv.row(col);

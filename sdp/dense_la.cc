@@ -1,0 +1,105 @@
+#include "sdp/dense_la.h"
+
+#include <algorithm>
+
+extern "C" {
+void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
+            const double* alpha, const double* a, const int* lda, const double* b, const int* ldb,
+            const double* beta, double* c, const int* ldc);
+void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info);
+void dpotri_(const char* uplo, const int* n, double* a, const int* lda, int* info);
+void dsygst_(const int* itype, const char* uplo, const int* n, double* a, const int* lda,
+             const double* b, const int* ldb, int* info);
+void dsyevr_(const char* jobz, const char* range, const char* uplo, const int* n, double* a,
+             const int* lda, const double* vl, const double* vu, const int* il, const int* iu,
+             const double* abstol, int* m, double* w, double* z, const int* ldz, int* isuppz,
+             double* work, const int* lwork, int* iwork, const int* liwork, int* info);
+}
+
+namespace certigeo::sdp::internal {
+
+void Gemm(bool trans_a, bool trans_b, double alpha, const Eigen::MatrixXd& A,
+          const Eigen::MatrixXd& B, double beta, Eigen::MatrixXd* C) {
+  const int m = static_cast<int>(C->rows());
+  const int n = static_cast<int>(C->cols());
+  const int k = static_cast<int>(trans_a ? A.rows() : A.cols());
+  if (m == 0 || n == 0) return;
+  const char ta = trans_a ? 'T' : 'N';
+  const char tb = trans_b ? 'T' : 'N';
+  const int lda = std::max<int>(1, static_cast<int>(A.rows()));
+  const int ldb = std::max<int>(1, static_cast<int>(B.rows()));
+  const int ldc = std::max(1, m);
+  dgemm_(&ta, &tb, &m, &n, &k, &alpha, A.data(), &lda, B.data(), &ldb, &beta, C->data(), &ldc);
+}
+
+bool CholeskyLowerLapack(const Eigen::MatrixXd& A, Eigen::MatrixXd* L) {
+  *L = A;
+  const int n = static_cast<int>(A.rows());
+  if (n == 0) return true;
+  int info = 0;
+  const char uplo = 'L';
+  dpotrf_(&uplo, &n, L->data(), &n, &info);
+  if (info != 0) return false;
+  L->triangularView<Eigen::StrictlyUpper>().setZero();
+  return true;
+}
+
+bool InverseFromCholeskyLower(const Eigen::MatrixXd& L, Eigen::MatrixXd* Zinv) {
+  *Zinv = L;
+  const int n = static_cast<int>(L.rows());
+  if (n == 0) return true;
+  int info = 0;
+  const char uplo = 'L';
+  dpotri_(&uplo, &n, Zinv->data(), &n, &info);
+  if (info != 0) return false;
+  double* a = Zinv->data();
+  for (int j = 1; j < n; ++j) {
+    for (int i = 0; i < j; ++i) a[i + static_cast<long>(j) * n] = a[j + static_cast<long>(i) * n];
+  }
+  return true;
+}
+
+void EigWorkspace::Allocate(int order) {
+  n = order;
+  w.assign(static_cast<size_t>(std::max(1, n)), 0.0);
+  if (n == 0) return;
+
+  // Workspace query for dsyevr (eigenvalues only, one index).
+  const char jobz = 'N', range = 'I', uplo = 'L';
+  const int il = 1, iu = 1, ldz = 1, query = -1;
+  const double vl = 0.0, vu = 0.0, abstol = 0.0;
+  double a_dummy = 0.0, z_dummy = 0.0, work_size = 0.0;
+  int found = 0, isuppz[2] = {0, 0}, iwork_size = 0, info = 0;
+  dsyevr_(&jobz, &range, &uplo, &n, &a_dummy, &n, &vl, &vu, &il, &iu, &abstol, &found, w.data(),
+          &z_dummy, &ldz, isuppz, &work_size, &query, &iwork_size, &query, &info);
+  const int lwork = std::max({26 * n, static_cast<int>(work_size), 1});
+  const int liwork = std::max({10 * n, iwork_size, 1});
+  work.assign(static_cast<size_t>(lwork), 0.0);
+  iwork.assign(static_cast<size_t>(liwork), 0);
+}
+
+bool SmallestEigenvalueCongruence(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D,
+                                  Eigen::MatrixXd* S, EigWorkspace* ws, double* lmin) {
+  const int n = static_cast<int>(D.rows());
+  *S = D;
+  int info = 0;
+  const int itype = 1;
+  const char uplo = 'L';
+  dsygst_(&itype, &uplo, &n, S->data(), &n, L.data(), &n, &info);  // S = L^-1 D L^-T (lower)
+  if (info != 0) return false;
+  const char jobz = 'N', range = 'I';
+  const int il = 1, iu = 1, ldz = 1;
+  const int lwork = static_cast<int>(ws->work.size());
+  const int liwork = static_cast<int>(ws->iwork.size());
+  const double vl = 0.0, vu = 0.0, abstol = 0.0;
+  double z_dummy = 0.0;
+  int found = 0, isuppz[2] = {0, 0};
+  dsyevr_(&jobz, &range, &uplo, &n, S->data(), &n, &vl, &vu, &il, &iu, &abstol, &found,
+          ws->w.data(), &z_dummy, &ldz, isuppz, ws->work.data(), &lwork, ws->iwork.data(),
+          &liwork, &info);
+  if (info != 0 || found < 1) return false;
+  *lmin = ws->w[0];
+  return true;
+}
+
+}  // namespace certigeo::sdp::internal

@@ -1,0 +1,46 @@
+// certigeo::sdp (internal) — thin wrappers over BLAS/LAPACK for the dense kernels of large PSD
+// blocks.  Eigen is compiled without AVX here (see docs/benchmarks.md), while OpenBLAS picks
+// its AVX-512 kernels at run time, so blocks of order >= kBlasMinDim go through these; small
+// blocks stay on Eigen, whose call overhead is lower.
+//
+// All matrices are column-major Eigen::MatrixXd with leading dimension rows().
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace certigeo::sdp::internal {
+
+/// Orders from which blocks use BLAS/LAPACK (measured on rand22, qap5, control2, theta1,
+/// mcp250; below them Eigen's lower call overhead wins).
+constexpr int kBlasMinDim = 20;   // dgemm products
+constexpr int kCholMinDim = 40;   // dpotrf / dpotri
+constexpr int kEigMinDim = 40;    // dsygst + dsyevr step lengths
+
+/// C = alpha op(A) op(B) + beta C (dgemm); C must already have the right shape.
+void Gemm(bool trans_a, bool trans_b, double alpha, const Eigen::MatrixXd& A,
+          const Eigen::MatrixXd& B, double beta, Eigen::MatrixXd* C);
+
+/// Lower Cholesky factor of the symmetric A into *L (dpotrf); the strict upper part of *L is
+/// zeroed.  False if A is not numerically positive definite.
+bool CholeskyLowerLapack(const Eigen::MatrixXd& A, Eigen::MatrixXd* L);
+
+/// Zinv = (L L')^-1 from a lower Cholesky factor (dpotri), both triangles filled.
+bool InverseFromCholeskyLower(const Eigen::MatrixXd& L, Eigen::MatrixXd* Zinv);
+
+/// Workspace of SmallestEigenvalueCongruence, sized once for order n.
+struct EigWorkspace {
+  int n = 0;
+  std::vector<double> work;
+  std::vector<int> iwork;
+  std::vector<double> w;
+  void Allocate(int order);
+};
+
+/// Smallest eigenvalue of L^-1 D L^-T (dsygst + dsyevr for eigenvalue 1 only).  S is n x n
+/// scratch and is overwritten.  False if LAPACK reports a failure.
+bool SmallestEigenvalueCongruence(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D,
+                                  Eigen::MatrixXd* S, EigWorkspace* ws, double* lmin);
+
+}  // namespace certigeo::sdp::internal

@@ -67,12 +67,14 @@ Candidate RansacSimilarity(const SimilarityData& data, const RansacOptions& opti
 
 Candidate GuidedSearch(const SimilarityData& data, const ScaleBounds& bounds,
                        const std::vector<std::uint8_t>& allowed, int num_anchors,
-                       int samples_per_anchor, std::uint64_t seed) {
+                       int samples_per_anchor, std::uint64_t seed,
+                       std::chrono::steady_clock::time_point deadline) {
   const int n = data.size();
   std::vector<std::pair<int, int>> score;  // (-bound, anchor): strongest anchors first
   std::vector<double> best_scale(n, 0.0);
   for (int i = 0; i < n; ++i) {
     if (!allowed[i]) continue;
+    if (std::chrono::steady_clock::now() >= deadline) break;
     score.emplace_back(-bounds.MaxConsensusWith(i, allowed, {}, &best_scale[i]), i);
   }
   std::sort(score.begin(), score.end());

@@ -3,6 +3,7 @@
 // anchor at one scale, which stays effective at 97% outliers where plain RANSAC misses).
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -33,8 +34,11 @@ void LocalOptimize(const SimilarityData& data, Candidate* c);
 
 /// For the `num_anchors` points with the largest stabbing bound, samples pairs among the points
 /// compatible with the anchor at its best scale.  Deterministic for a seed.
+/// Scoring the anchors costs O(N^2 log N); it stops at `deadline` and uses the anchors scored.
 Candidate GuidedSearch(const SimilarityData& data, const ScaleBounds& bounds,
                        const std::vector<std::uint8_t>& allowed, int num_anchors,
-                       int samples_per_anchor, std::uint64_t seed);
+                       int samples_per_anchor, std::uint64_t seed,
+                       std::chrono::steady_clock::time_point deadline =
+                           std::chrono::steady_clock::time_point::max());
 
 }  // namespace certigeo::similarity

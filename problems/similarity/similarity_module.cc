@@ -128,11 +128,17 @@ bnb::Evaluation<SimilarityModel> SimilarityModule::Evaluate(const bnb::Node& nod
     ev.lower_bound = lb;
     return ev;
   }
-  if (options_.use_sdp) {
+  if (options_.use_sdp && n - outliers <= options_.sdp_max_points &&
+      std::chrono::steady_clock::now() < options_.deadline) {
     RelaxationLayout layout;
     const sdp::ConicProblem relax = BuildRelaxation(data_, state, options_.relaxation, &layout);
     sdp::Settings settings;
     if (node.retry_count > 0) settings.max_iter = 200;
+    if (options_.deadline != std::chrono::steady_clock::time_point::max()) {
+      settings.time_limit_s = std::max(
+          1e-3, std::chrono::duration<double>(options_.deadline - std::chrono::steady_clock::now())
+                    .count());
+    }
     const sdp::Solution sol = sdp::Solve(relax, settings);
     ++sdp_solves_;
     if (sol.status == sdp::Status::PrimalInfeasible && std::isfinite(sol.cert.ray_residual)) {
@@ -206,7 +212,7 @@ std::vector<bnb::Fixing> SimilarityModule::Preprocess(double cutoff) const {
   const int n = data_.size();
   std::vector<bnb::Fix> state(n, bnb::Fix::Free);
   // Iterate: every outlier fixed shrinks the stabbing counts of the others.
-  for (bool changed = true; changed;) {
+  for (bool changed = true; changed && std::chrono::steady_clock::now() < options_.deadline;) {
     changed = false;
     const ComboResult combo = Combinatorial(state);
     for (int j = 0; j < n; ++j) {

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -26,6 +27,12 @@ struct ModuleOptions {
   bool use_sdp = true;            ///< solve the node SDP when the combinatorial bound does not prune
   bool use_scale_bounds = true;   ///< the pairwise scale-interval bounds and propagation
   int max_anchors = 16;           ///< fixed inliers tried as anchors per node
+  /// The node SDP has one cone and one variable per remaining point and a dense Schur
+  /// complement: past this many non-outlier points it costs seconds per node for a bound the
+  /// scale intervals usually beat, so it is skipped.
+  int sdp_max_points = 300;
+  /// Preprocess() stops iterating at this time (its fixings so far stay valid).
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
 };
 
 class SimilarityModule {

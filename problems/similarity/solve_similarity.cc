@@ -1,5 +1,6 @@
 #include "problems/similarity/solve_similarity.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -102,16 +103,25 @@ SolveResult SolveSimilarity(const SimilarityData& data, const SolveOptions& opti
   // Incumbent: plain RANSAC, then the scale-guided search; keep the larger consensus.
   RansacOptions ro;
   ro.seed = options.seed;
+  // The time limit covers everything: incumbent search, preprocessing and the search.
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point deadline =
+      options.time_limit_s > 0.0
+          ? start + std::chrono::duration_cast<Clock::duration>(
+                        std::chrono::duration<double>(options.time_limit_s))
+          : Clock::time_point::max();
   Candidate best = RansacSimilarity(data, ro);
   {
     ScaleBounds bounds(data);
     const std::vector<std::uint8_t> all(n, 1);
-    Candidate guided = GuidedSearch(data, bounds, all, 32, 64, options.seed + 1);
+    Candidate guided = GuidedSearch(data, bounds, all, 32, 64, options.seed + 1, deadline);
     if (guided.inliers.size() > best.inliers.size()) best = std::move(guided);
   }
   res.ransac_inliers = static_cast<int>(best.inliers.size());
 
-  SimilarityModule module(data, options.module);
+  ModuleOptions module_options = options.module;
+  module_options.deadline = deadline;
+  SimilarityModule module(data, module_options);
   std::optional<bnb::Incumbent<SimilarityModel>> initial;
   if (!best.inliers.empty()) {
     bnb::Incumbent<SimilarityModel> inc;
@@ -122,7 +132,10 @@ SolveResult SolveSimilarity(const SimilarityData& data, const SolveOptions& opti
     initial = std::move(inc);
   }
   bnb::Options bo;
-  bo.time_limit_s = options.time_limit_s;
+  if (options.time_limit_s > 0.0) {
+    const double used = std::chrono::duration<double>(Clock::now() - start).count();
+    bo.time_limit_s = std::max(1e-3, options.time_limit_s - used);
+  }
   bo.num_threads = options.num_threads;
   bo.max_nodes = options.max_nodes;
   const bnb::Report<SimilarityModel> report = bnb::Solve(module, bo, initial);

@@ -533,6 +533,7 @@ void RegisterBenchCommand(CLI::App* app, int* exit_code) {
                   "in-process solves of the 1x1 SDP for the microsecond timing")
       ->capture_default_str();
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
+  RegisterBenchSimilarityCommand(bench, exit_code);
 }
 
 }  // namespace certigeo::cli

@@ -4,6 +4,20 @@
 
 namespace certigeo::bnb {
 
+const char* StatusKey(Status status) {
+  switch (status) {
+    case Status::Optimal: return "optimal";
+    case Status::GapReached: return "gap_reached";
+    case Status::NodeLimit: return "node_limit";
+    case Status::TimeLimit: return "time_limit";
+    case Status::Infeasible: return "infeasible";
+    case Status::Aborted: return "aborted";
+    case Status::NumericalTrouble: return "numerical_trouble";
+    case Status::InvalidInput: return "invalid_input";
+  }
+  return "?";
+}
+
 const char* ToString(Status status) {
   switch (status) {
     case Status::Optimal: return "Optimal";

@@ -25,6 +25,8 @@ enum class Status : std::uint8_t {
 };
 
 const char* ToString(Status status);
+/// snake_case name for JSON and command-line output ("optimal", "time_limit", ...).
+const char* StatusKey(Status status);
 
 /// Invariants, given valid module bounds: lower_bound <= optimum <= upper_bound; lower_bound is
 /// the best bound proven so far (it never decreases during the search; with Optimal it may sit

@@ -7,16 +7,12 @@ with noise below 0.3 epsilon; the rest are moved far away.  The truth goes into 
 """
 import json
 import math
+import os
 import random
 import sys
 
-
-def quat_to_rot(w, x, y, z):
-    n = math.sqrt(w * w + x * x + y * y + z * z)
-    w, x, y, z = w / n, x / n, y / n, z / n
-    return [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from make_gps_example import quat_to_rot  # noqa: E402
 
 
 def main():

@@ -5,6 +5,7 @@ function(certigeo_test_folder name folder)
     return()
   endif()
   add_executable(${name} ${srcs})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     CERTIGEO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

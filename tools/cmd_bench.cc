@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "bench/csdp_runner.h"
+#include "tools/bench_report.h"
 #include "bench/sdp_generators.h"
 #include "sdp/sdpa_io.h"
 #include "sdp/solver.h"
@@ -74,12 +75,6 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 /// |a - b| / max(1, |b|).
 double RelDiff(double a, double b) { return std::fabs(a - b) / std::max(1.0, std::fabs(b)); }
@@ -494,23 +489,13 @@ int Run(const BenchArgs& args) {
 
   const auto sums = Summarize(rows);
   const std::string md = Markdown(rows, sums, triv, notes.str());
+  nlohmann::json j;
   if (args.json) {
-    nlohmann::json j = Json(rows, sums, triv);
+    j = Json(rows, sums, triv);
     j["notes"] = notes.str();
     std::cerr << notes.str();
-    std::cout << j.dump(2) << "\n";
-  } else {
-    std::cout << md;
   }
-  if (!args.out.empty()) {
-    std::ofstream out(args.out);
-    out << md;
-    if (!out) {
-      std::cerr << "certigeo bench sdp: cannot write " << args.out << "\n";
-      return kExitBadInput;
-    }
-  }
-  return kExitCertified;
+  return EmitBenchReport(md, j, args.json, args.out, "certigeo bench sdp", kExitCertified);
 }
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include "bench/similarity_scenes.h"
 #include "problems/similarity/incumbent_search.h"
 #include "problems/similarity/solve_similarity.h"
+#include "tools/bench_report.h"
 #include "tools/commands.h"
 #include "tools/json_util.h"
 
@@ -104,12 +105,6 @@ struct CellResult {
   std::vector<RansacTrial> ransac;  // same scenes, same order
 };
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 std::string FmtTime(double s) {
   if (!std::isfinite(s)) return "-";
@@ -565,20 +560,9 @@ int Run(const SimBenchArgs& args) {
 
   const std::vector<Target> targets = EvaluateTargets(results);
   const std::string md = Markdown(results, targets, args);
-  if (args.json) {
-    std::cout << Json(results, targets, args).dump(2) << "\n";
-  } else {
-    std::cout << md;
-  }
-  if (!args.out.empty()) {
-    std::ofstream out(args.out);
-    out << md;
-    if (!out) {
-      std::cerr << "certigeo bench similarity: cannot write " << args.out << "\n";
-      return kExitBadInput;
-    }
-  }
-  return all_certified ? kExitCertified : kExitUncertified;
+  const nlohmann::json j = args.json ? Json(results, targets, args) : nlohmann::json();
+  return EmitBenchReport(md, j, args.json, args.out, "certigeo bench similarity",
+                         all_certified ? kExitCertified : kExitUncertified);
 }
 
 }  // namespace

@@ -67,20 +67,6 @@ bool RefineOnInliers(const SimilarityData& data, const std::vector<int>& inliers
 
 namespace {
 
-const char* StatusName(bnb::Status s) {
-  switch (s) {
-    case bnb::Status::Optimal: return "optimal";
-    case bnb::Status::GapReached: return "gap_reached";
-    case bnb::Status::NodeLimit: return "node_limit";
-    case bnb::Status::TimeLimit: return "time_limit";
-    case bnb::Status::Infeasible: return "infeasible";
-    case bnb::Status::Aborted: return "aborted";
-    case bnb::Status::NumericalTrouble: return "numerical_trouble";
-    case bnb::Status::InvalidInput: return "invalid_input";
-  }
-  return "?";
-}
-
 bool KeepsAll(const SimilarityData& data, const SimilarityModel& m, const std::vector<int>& in) {
   for (int i : in) {
     if ((m.Apply(data.source[i]) - data.target[i]).norm() > data.epsilon) return false;
@@ -164,7 +150,7 @@ SolveResult SolveSimilarity(const SimilarityData& data, const SolveOptions& opti
   res.num_inliers = static_cast<int>(res.inliers.size());
   res.residuals = Residuals(data, res.model);
   const bool closed = report.IsOptimal() && res.num_inliers >= res.upper_bound;
-  res.status = closed ? "optimal" : StatusName(report.status);
+  res.status = closed ? "optimal" : bnb::StatusKey(report.status);
   if (!closed && report.IsOptimal()) {
     res.status = "numerical_trouble";
     res.message = "search closed but the final inlier set does not reach the bound";

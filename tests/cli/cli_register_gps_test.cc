@@ -8,37 +8,21 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/cli/cli_runner.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+using certigeo::testing::CliOut;
+using certigeo::testing::RunCli;
 
-struct CliOut {
-  int exit_code = -1;
-  std::string out;
-};
-
-CliOut Cli(const std::string& args) {
-  std::string cmd = CERTIGEO_BINARY;
-  cmd += " ";
-  cmd += args;
-  cmd += " 2>&1";
-  CliOut r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  char buf[4096];
-  size_t n = 0;
-  while ((n = fread(buf, 1, sizeof(buf), pipe)) > 0) r.out.append(buf, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 const fs::path kData = fs::path(CERTIGEO_SOURCE_DIR) / "data" / "strecha_fountain_gps";
 
 TEST(CliRegisterGps, RecoversTheKnownTransformAndRejectsWrongFixes) {
   const fs::path out = fs::temp_directory_path() / "certigeo_reg_out";
   fs::remove_all(out);
-  const CliOut r = Cli("register-gps --model " + (kData / "model").string() + " --gps " +
+  const CliOut r = RunCli("register-gps --model " + (kData / "model").string() + " --gps " +
                        (kData / "gps.csv").string() + " --epsilon 1.5 --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
@@ -66,12 +50,12 @@ TEST(CliRegisterGps, BadInputsExitTwo) {
   std::ofstream(malformed) << "0000.jpg,46.5,abc,400\n";
   const std::string model = (kData / "model").string();
   for (const fs::path& gps : {unknown, malformed}) {
-    const CliOut r = Cli("register-gps --model " + model + " --gps " + gps.string());
+    const CliOut r = RunCli("register-gps --model " + model + " --gps " + gps.string());
     EXPECT_EQ(r.exit_code, 2) << r.out;
     EXPECT_FALSE(r.out.empty());
     fs::remove(gps);
   }
-  EXPECT_EQ(Cli("register-gps --model /nonexistent --gps " + (kData / "gps.csv").string())
+  EXPECT_EQ(RunCli("register-gps --model /nonexistent --gps " + (kData / "gps.csv").string())
                 .exit_code,
             2);
 }

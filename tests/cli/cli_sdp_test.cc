@@ -7,37 +7,21 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/cli/cli_runner.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+using certigeo::testing::CliOut;
+using certigeo::testing::RunCli;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-};
-
-CliRun RunCli(const std::string& args) {
-  std::string cmd = CERTIGEO_BINARY;
-  cmd += " ";
-  cmd += args;
-  cmd += " 2>&1";
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  char buf[4096];
-  size_t n = 0;
-  while ((n = fread(buf, 1, sizeof(buf), pipe)) > 0) r.out.append(buf, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 std::string Bundled(const std::string& name) {
   return (fs::path(CERTIGEO_SOURCE_DIR) / "data" / "sdplib" / name).string();
 }
 
 TEST(CliSdp, JsonContractOnBundledTheta1) {
-  const CliRun r = RunCli("sdp " + Bundled("theta1.dat-s") + " --json");
+  const CliOut r = RunCli("sdp " + Bundled("theta1.dat-s") + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   for (const char* key : {"status", "primal_objective", "dual_objective", "gap_rel", "iterations",
@@ -50,7 +34,7 @@ TEST(CliSdp, JsonContractOnBundledTheta1) {
 }
 
 TEST(CliSdp, InfeasibleProblemsAreCertifiedAnswers) {
-  CliRun r = RunCli("sdp " + Bundled("infd1.dat-s") + " --json");
+  CliOut r = RunCli("sdp " + Bundled("infd1.dat-s") + " --json");
   EXPECT_EQ(r.exit_code, 0) << r.out;
   EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "dual_infeasible");
 }
@@ -61,7 +45,7 @@ TEST(CliSdp, BadInputExitsTwoWithFileAndLine) {
     std::ofstream out(bad);
     out << "2\n1\n2\n1.0 1.0\n0 1 1 1 nan\n";
   }
-  CliRun r = RunCli("sdp " + bad.string());
+  CliOut r = RunCli("sdp " + bad.string());
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_NE(r.out.find("line 5"), std::string::npos) << r.out;
   r = RunCli("sdp /nonexistent/file.dat-s");

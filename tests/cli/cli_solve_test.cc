@@ -7,37 +7,21 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/cli/cli_runner.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+using certigeo::testing::CliOut;
+using certigeo::testing::RunCli;
 
-struct CliOut {
-  int exit_code = -1;
-  std::string out;
-};
-
-CliOut Cli(const std::string& args) {
-  std::string cmd = CERTIGEO_BINARY;
-  cmd += " ";
-  cmd += args;
-  cmd += " 2>&1";
-  CliOut r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  char buf[4096];
-  size_t n = 0;
-  while ((n = fread(buf, 1, sizeof(buf), pipe)) > 0) r.out.append(buf, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 std::string Example() {
   return (fs::path(CERTIGEO_SOURCE_DIR) / "data/similarity/synthetic_n50_o75.json").string();
 }
 
 TEST(CliSolve, SimilarityJsonContract) {
-  const CliOut r = Cli("solve " + Example() + " --json");
+  const CliOut r = RunCli("solve " + Example() + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   std::ifstream in(Example());
@@ -65,9 +49,9 @@ TEST(CliSolve, SimilarityJsonContract) {
 
 TEST(CliSolve, ExportsTheRootRelaxation) {
   const fs::path out = fs::temp_directory_path() / "certigeo_root.dat-s";
-  const CliOut r = Cli("solve " + Example() + " --json --export-sdpa " + out.string());
+  const CliOut r = RunCli("solve " + Example() + " --json --export-sdpa " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  const CliOut s = Cli("sdp " + out.string() + " --json");
+  const CliOut s = RunCli("sdp " + out.string() + " --json");
   EXPECT_EQ(s.exit_code, 0) << s.out;
   fs::remove(out);
 }
@@ -91,12 +75,12 @@ TEST(CliSolve, BadProblemFilesExitTwo) {
                                 "target": [[0,0,0],[1,0,0],[0,1,0]], "epsilon": -1})"),
   };
   for (const auto& f : bad) {
-    const CliOut r = Cli("solve " + f);
+    const CliOut r = RunCli("solve " + f);
     EXPECT_EQ(r.exit_code, 2) << f << ": " << r.out;
     EXPECT_FALSE(r.out.empty());
     fs::remove(f);
   }
-  EXPECT_EQ(Cli("solve /nonexistent.json").exit_code, 2);
+  EXPECT_EQ(RunCli("solve /nonexistent.json").exit_code, 2);
 }
 
 }  // namespace

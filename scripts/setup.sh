@@ -4,7 +4,7 @@
 set -euo pipefail
 
 PKGS=(
-  build-essential cmake pkg-config
+  build-essential cmake pkg-config python3
   libeigen3-dev libnlopt-cxx-dev libopencv-dev libopengv-dev libgeographiclib-dev
   coinor-csdp libopenblas-dev liblapack-dev
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libgtest-dev libbenchmark-dev libtbb-dev

@@ -1,8 +1,12 @@
 #include "sdp/dense_la.h"
 
+#include <cstdlib>
+#include <mutex>
+
 #include <algorithm>
 
 extern "C" {
+void openblas_set_num_threads(int num_threads) __attribute__((weak));
 void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
             const double* alpha, const double* a, const int* lda, const double* b, const int* ldb,
             const double* beta, double* c, const int* ldc);
@@ -17,6 +21,16 @@ void dsyevr_(const char* jobz, const char* range, const char* uplo, const int* n
 }
 
 namespace certigeo::sdp::internal {
+
+void ConfigureBlasThreads() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (std::getenv("OPENBLAS_NUM_THREADS") || std::getenv("OMP_NUM_THREADS")) return;
+    // Weak: present only when the LAPACK provider is OpenBLAS (Debian's alternatives).
+    if (openblas_set_num_threads) openblas_set_num_threads(1);
+  });
+}
+
 
 void Gemm(bool trans_a, bool trans_b, double alpha, const Eigen::MatrixXd& A,
           const Eigen::MatrixXd& B, double beta, Eigen::MatrixXd* C) {

@@ -10,6 +10,7 @@
 
 #include "sdp/certificate.h"
 #include "sdp/compiled_problem.h"
+#include "sdp/dense_la.h"
 #include "sdp/ipm_state.h"
 
 namespace certigeo::sdp {
@@ -329,6 +330,7 @@ Solver& Solver::operator=(Solver&&) noexcept = default;
 bool Solver::Setup(const ConicProblem& problem, const Settings& settings, std::string* why) {
   const auto start = Clock::now();
   if (!settings.Validate(why) || !problem.Validate(why)) return false;
+  internal::ConfigureBlasThreads();
   impl_->problem = &problem;
   impl_->settings = settings;
   impl_->cp = internal::Compile(problem);

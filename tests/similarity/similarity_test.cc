@@ -228,3 +228,51 @@ TEST(SimilarityRefine, LmiLeastSquaresMatchesUmeyamaOnCleanData) {
 
 }  // namespace
 }  // namespace certigeo::similarity
+
+#include "problems/similarity/rotation_search.h"
+
+namespace certigeo::similarity {
+namespace {
+
+// Brute force: the largest subset for which one similarity makes every point an inlier,
+// decided subset by subset with the exact rotation search (independent of the branch and
+// bound).  Returns -1 if some decision was undecided before the answer was settled.
+int BruteForceConsensus(const SimilarityData& d) {
+  const int n = d.size();
+  for (int k = n; k >= 3; --k) {
+    for (unsigned mask = 0; mask < (1u << n); ++mask) {
+      if (__builtin_popcount(mask) != k) continue;
+      std::vector<int> idx;
+      for (int i = 0; i < n; ++i) {
+        if (mask & (1u << i)) idx.push_back(i);
+      }
+      SimilarityModel witness;
+      const Decision dec = DecideCommonInliers(d, idx, RotationSearchOptions(), &witness);
+      if (dec == Decision::Feasible) return k;
+      if (dec == Decision::Undecided) return -1;
+    }
+  }
+  return 0;
+}
+
+TEST(SimilaritySolve, AgreesWithBruteForceOverSubsets) {
+  auto rng = TestRng();
+  int compared = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    auto scene = PlantedScene(rng, 9, 0.45);
+    // One outlier just outside the threshold, so the answer is not decided by distance alone.
+    const int near = static_cast<int>(scene.inliers.size());
+    scene.data.target[near] = scene.truth.Apply(scene.data.source[near]) +
+                              Eigen::Vector3d(0.0, 0.0, 2.5 * scene.data.epsilon);
+    const int brute = BruteForceConsensus(scene.data);
+    if (brute < 0) continue;  // the brute force itself could not decide: nothing to compare
+    ++compared;
+    const SolveResult r = SolveSimilarity(scene.data, SerialOptions());
+    ASSERT_EQ(r.status, "optimal") << trial;
+    EXPECT_EQ(r.num_inliers, brute) << trial;
+  }
+  EXPECT_GE(compared, 3);
+}
+
+}  // namespace
+}  // namespace certigeo::similarity

@@ -149,9 +149,13 @@ SolveResult SolveSimilarity(const SimilarityData& data, const SolveOptions& opti
   res.inliers = InlierSet(data, res.model);
   res.num_inliers = static_cast<int>(res.inliers.size());
   res.residuals = Residuals(data, res.model);
-  const bool closed = report.IsOptimal() && res.num_inliers >= res.upper_bound;
+  const bool closed = report.IsOptimal() && res.num_inliers == res.upper_bound;
   res.status = closed ? "optimal" : bnb::StatusKey(report.status);
-  if (!closed && report.IsOptimal()) {
+  if (res.num_inliers > res.upper_bound) {
+    // A true similarity beat the "proven" maximum: some bound was wrong.  Never certify that.
+    res.status = "numerical_trouble";
+    res.message = "the final model has more inliers than the proven bound";
+  } else if (!closed && report.IsOptimal()) {
     res.status = "numerical_trouble";
     res.message = "search closed but the final inlier set does not reach the bound";
   }

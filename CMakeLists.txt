@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(CERTIGEO_BUILD_TESTS "Build the test suite" ON)
 option(CERTIGEO_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(CERTIGEO_FUZZ "Build libFuzzer harnesses (clang)" OFF)
 
 # No -march=native: Debian's OpenGV is built for baseline x86-64 and crashes when Eigen code
 # compiled with AVX is interposed across its .so boundary (see docs/dependencies.md).
@@ -33,6 +34,9 @@ add_subdirectory(bnb)
 add_subdirectory(io)
 add_subdirectory(problems)
 add_subdirectory(tools)
+if(CERTIGEO_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(CERTIGEO_BUILD_TESTS)
   enable_testing()

@@ -15,7 +15,7 @@ option(CERTIGEO_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(CERTIGEO_FUZZ "Build libFuzzer harnesses (clang)" OFF)
 
 # No -march=native: Debian's OpenGV is built for baseline x86-64 and crashes when Eigen code
-# compiled with AVX is interposed across its .so boundary (see docs/dependencies.md).
+# compiled with AVX is interposed across its .so boundary (see ../shared/notes/dependencies.md).
 include(cmake/Warnings.cmake)
 if(CERTIGEO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace certigeo::sdp::internal {
 
@@ -60,11 +61,45 @@ double MaxStepPsd(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D, Eigen::Mat
   return lmin < 0.0 ? -1.0 / lmin : kInfStep;
 }
 
+namespace {
+
+// Blocks up to this order form S on raw arrays.  The loops repeat the operations of Eigen's
+// triangular_solve_matrix (column-oriented, reciprocal pivots) in the same order, which is
+// bitwise the same result up to order 4 (beyond, Eigen's panel blocking reorders the sums);
+// step lengths of the ill-posed hinf problems flip on that round-off.
+constexpr int kRawCongruenceDim = 4;
+
+// Z = L^-1 Z for lower triangular L, n x n column-major.
+void LowerSolveInPlace(const double* L, int n, double* Z) {
+  for (int i = 0; i < n; ++i) {
+    const double a = 1.0 / L[i + i * n];
+    for (int j = 0; j < n; ++j) {
+      double* z = Z + j * n;
+      const double b = (z[i] *= a);
+      for (int r = i + 1; r < n; ++r) z[r] -= b * L[r + i * n];
+    }
+  }
+}
+
+}  // namespace
+
 // Small blocks: the same operations as MaxStepPsd(L, D, work, eig) above, split so that MaxSteps
 // can bound every block before it pays for eigenvalues.
 void FormCongruenceSmall(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D,
                          Eigen::MatrixXd* work) {
   Eigen::MatrixXd& S = *work;
+  if (L.rows() <= kRawCongruenceDim) {
+    const int n = static_cast<int>(L.rows());
+    double* s = S.data();
+    const double* d = D.data();
+    for (int i = 0; i < n * n; ++i) s[i] = d[i];
+    LowerSolveInPlace(L.data(), n, s);
+    for (int j = 0; j < n; ++j) {
+      for (int i = j + 1; i < n; ++i) std::swap(s[i + j * n], s[j + i * n]);
+    }
+    LowerSolveInPlace(L.data(), n, s);
+    return;
+  }
   S = D;
   L.triangularView<Eigen::Lower>().solveInPlace(S);
   S.transposeInPlace();

@@ -75,9 +75,56 @@ void IpmState::Allocate(const CompiledProblem& cp) {
 
 namespace {
 
+// Blocks of order <= kSmallDim take raw-array loops instead of Eigen's dynamic-size dispatch.
+constexpr int kSmallDim = 8;
+
+// C = A B for n x n column-major arrays (C distinct from A, B); N > 0 fixes n = N at compile
+// time (same operations, unrolled).
+template <int N>
+inline void MulSmallN(const double* A, const double* B, int n_runtime, double* C) {
+  const int n = N > 0 ? N : n_runtime;
+  for (int j = 0; j < n; ++j) {
+    const double* bc = B + j * n;
+    double* cc = C + j * n;
+    for (int i = 0; i < n; ++i) cc[i] = A[i] * bc[0];
+    for (int k = 1; k < n; ++k) {
+      const double bk = bc[k];
+      const double* ac = A + k * n;
+      for (int i = 0; i < n; ++i) cc[i] += ac[i] * bk;
+    }
+  }
+}
+
+inline void MulSmall(const double* A, const double* B, int n, double* C) {
+  if (n == 4) {
+    MulSmallN<4>(A, B, n, C);
+  } else {
+    MulSmallN<0>(A, B, n, C);
+  }
+}
+
+// out = 0.5 (out + out') in place.
+inline void SymmetrizeSmall(double* out, int n) {
+  for (int j = 0; j < n; ++j) {
+    out[j + j * n] = (out[j + j * n] + out[j + j * n]) * 0.5;
+    for (int i = j + 1; i < n; ++i) {
+      const double v = (out[i + j * n] + out[j + i * n]) * 0.5;
+      out[i + j * n] = v;
+      out[j + i * n] = v;
+    }
+  }
+}
+
 // sym(A B C) into out, A, C symmetric; work is scratch.  Used for H(D) = sym(X D Z^-1).
 void SymTripleProduct(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& C,
                       Eigen::MatrixXd* work, Eigen::MatrixXd* out) {
+  if (A.rows() <= kSmallDim) {
+    const int n = static_cast<int>(A.rows());
+    MulSmall(A.data(), B.data(), n, work->data());
+    MulSmall(work->data(), C.data(), n, out->data());
+    SymmetrizeSmall(out->data(), n);
+    return;
+  }
   if (A.rows() >= kBlasMinDim) {
     Gemm(false, false, 1.0, A, B, 0.0, work);
     Gemm(false, false, 1.0, *work, C, 0.0, out);
@@ -90,7 +137,66 @@ void SymTripleProduct(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const 
   *out *= 0.5;
 }
 
+// Lower Cholesky factor of the lower triangle of A, n <= kSmallDim; strict upper part zeroed.
+// Same operations in the same order as Eigen's unblocked LLT (checked bitwise for n <= 8):
+// d = a_jj - (sum of squares), l_ij = (a_ij - (dot product)) / l_jj, sums taken left to right.
+bool CholeskyLowerSmall(const double* A, int n, double* L) {
+  for (int j = 0; j < n; ++j) {
+    double d = A[j + j * n];
+    if (j > 0) {
+      double sq = L[j] * L[j];
+      for (int k = 1; k < j; ++k) sq += L[j + k * n] * L[j + k * n];
+      d -= sq;
+    }
+    if (!(d > 0.0)) return false;
+    const double ljj = std::sqrt(d);
+    L[j + j * n] = ljj;
+    for (int i = 0; i < j; ++i) L[i + j * n] = 0.0;
+    for (int i = j + 1; i < n; ++i) {
+      double v = A[i + j * n];
+      if (j > 0) {
+        double t = L[i] * L[j];
+        for (int k = 1; k < j; ++k) t += L[i + k * n] * L[j + k * n];
+        v -= t;
+      }
+      L[i + j * n] = v / ljj;
+    }
+  }
+  return true;
+}
+
+// Blocks up to this order get Z^-1 from InverseFromCholeskySmall (bitwise equal to Eigen's two
+// triangular solves there; beyond, Eigen's panel blocking changes the summation order).
+constexpr int kSmallInverseDim = 4;
+
+// Zinv = L^-T L^-1 from a lower factor: Z = I, Z = L^-1 Z (column-oriented, reciprocal pivots),
+// Z = L^-T Z (dot-product form), as Eigen's triangular solves do for n <= kSmallInverseDim.
+void InverseFromCholeskySmall(const double* L, int n, double* Z) {
+  for (int i = 0; i < n * n; ++i) Z[i] = 0.0;
+  for (int i = 0; i < n; ++i) Z[i + i * n] = 1.0;
+  for (int i = 0; i < n; ++i) {
+    const double a = 1.0 / L[i + i * n];
+    for (int j = 0; j < n; ++j) {
+      double* z = Z + j * n;
+      const double b = (z[i] *= a);
+      for (int r = i + 1; r < n; ++r) z[r] -= b * L[r + i * n];
+    }
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const double a = 1.0 / L[i + i * n];
+    for (int j = 0; j < n; ++j) {
+      double* z = Z + j * n;
+      double b = 0.0;
+      for (int r = i + 1; r < n; ++r) b += L[r + i * n] * z[r];
+      z[i] = (z[i] - b) * a;
+    }
+  }
+}
+
 bool CholeskyLower(const Eigen::MatrixXd& A, Eigen::MatrixXd* L) {
+  if (A.rows() <= kSmallDim) {
+    return CholeskyLowerSmall(A.data(), static_cast<int>(A.rows()), L->data());
+  }
   if (A.rows() >= kCholMinDim) return CholeskyLowerLapack(A, L);
   *L = A;
   Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(*L);
@@ -122,7 +228,9 @@ bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s) {
     switch (block.cone.kind) {
       case ConeKind::PSD: {
         if (!CholeskyLower(X, &sc.LX) || !CholeskyLower(Z, &sc.LZ)) return false;
-        if (block.cone.dim >= kCholMinDim) {
+        if (block.cone.dim <= kSmallInverseDim) {
+          InverseFromCholeskySmall(sc.LZ.data(), block.cone.dim, sc.Zinv.data());
+        } else if (block.cone.dim >= kCholMinDim) {
           if (!InverseFromCholeskyLower(sc.LZ, &sc.Zinv)) return false;
         } else {
           sc.Zinv.setIdentity();
@@ -193,6 +301,18 @@ void FormComplementarityRhs(const CompiledProblem& cp, IpmState* s, double sigma
           G = -X;
         } else {
           // G = sym((sigma mu I - dXa dZa) Z^-1) - X
+          if (block.cone.dim <= kSmallDim) {
+            const int n = block.cone.dim;
+            MulSmall(s->dX_aff.blocks[k].data(), s->dZ_aff.blocks[k].data(), n, sc.work1.data());
+            MulSmall(sc.work1.data(), sc.Zinv.data(), n, G.data());
+            double* g = G.data();
+            const double* zi = sc.Zinv.data();
+            const double* x = X.data();
+            for (int i = 0; i < n * n; ++i) g[i] = sigma_mu * zi[i] - g[i];
+            SymmetrizeSmall(g, n);
+            for (int i = 0; i < n * n; ++i) g[i] -= x[i];
+            break;
+          }
           if (block.cone.dim >= kBlasMinDim) {
             Gemm(false, false, 1.0, s->dX_aff.blocks[k], s->dZ_aff.blocks[k], 0.0, &sc.work1);
             G = sigma_mu * sc.Zinv;

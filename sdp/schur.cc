@@ -51,6 +51,44 @@ double InnerFull(const BlockCoef& coef, const Eigen::MatrixXd& G) {
   return s;
 }
 
+// Blocks of order <= kSmallPsdDim: the dense products on raw column-major arrays (no Eigen
+// dispatch, no scratch zeroing of columns that are overwritten anyway).
+constexpr int kSmallPsdDim = 8;
+
+// G = (X A) Z^-1 with X A formed column by column from the entries of A (as FormDenseProduct).
+template <int N>
+void FormDenseProductSmallN(const BlockCoef& coef, const double* X, const double* Zinv,
+                            int n_runtime, double* G) {
+  const int n = N > 0 ? N : n_runtime;
+  double XA[kSmallPsdDim * kSmallPsdDim];
+  for (int i = 0; i < n * n; ++i) XA[i] = 0.0;
+  for (const auto& e : coef.full) {
+    const double v = e.value;
+    const double* xc = X + e.row * n;
+    double* out = XA + e.col * n;
+    for (int i = 0; i < n; ++i) out[i] += v * xc[i];
+  }
+  for (int j = 0; j < n; ++j) {
+    const double* zc = Zinv + j * n;
+    double* gc = G + j * n;
+    for (int i = 0; i < n; ++i) gc[i] = XA[i] * zc[0];
+    for (int k = 1; k < n; ++k) {
+      const double zk = zc[k];
+      const double* xa = XA + k * n;
+      for (int i = 0; i < n; ++i) gc[i] += xa[i] * zk;
+    }
+  }
+}
+
+void FormDenseProductSmall(const BlockCoef& coef, const double* X, const double* Zinv, int n,
+                           double* G) {
+  if (n == 4) {
+    FormDenseProductSmallN<4>(coef, X, Zinv, n, G);
+  } else {
+    FormDenseProductSmallN<0>(coef, X, Zinv, n, G);
+  }
+}
+
 }  // namespace
 
 void AddPsdSchur(const CompiledBlock& block, const Eigen::MatrixXd& X, const Eigen::MatrixXd& Zinv,
@@ -59,7 +97,24 @@ void AddPsdSchur(const CompiledBlock& block, const Eigen::MatrixXd& X, const Eig
   const size_t nc = coefs.size();
   for (size_t q = 0; q < nc; ++q) {
     const BlockCoef& cq = coefs[q];
-    if (cq.dense_schur) {
+    if (cq.dense_schur && X.rows() <= kSmallPsdDim) {
+      const int n = static_cast<int>(X.rows());
+      double* G = work2->data();
+      FormDenseProductSmall(cq, X.data(), Zinv.data(), n, G);
+      double* Md = M->data();
+      const Eigen::Index ld = M->rows();
+      for (size_t p = 0; p < nc; ++p) {
+        if (coefs[p].dense_schur && p > q) continue;  // that pair is formed at p
+        double v = 0.0;
+        for (const auto& e : coefs[p].full) v += e.value * G[e.row + e.col * n];
+        const int a = coefs[p].var, b = cq.var;
+        if (a <= b) {
+          Md[a + b * ld] += v;
+        } else {
+          Md[b + a * ld] += v;
+        }
+      }
+    } else if (cq.dense_schur) {
       FormDenseProduct(cq, X, Zinv, work, work2);
       for (size_t p = 0; p < nc; ++p) {
         if (coefs[p].dense_schur && p > q) continue;  // that pair is formed at p

@@ -46,6 +46,8 @@ class SimilarityModule {
   bnb::Evaluation<Model> Evaluate(const bnb::Node& node) const;
   std::vector<bnb::Fixing> Preprocess(double cutoff) const;
 
+  /// The pairwise scale-interval tables (O(N^2) memory), shared with the incumbent search.
+  const ScaleBounds& scale_bounds() const { return bounds_; }
   /// The root relaxation (all binaries free), e.g. for --export-sdpa.
   sdp::ConicProblem RootRelaxation() const;
   /// SDP solves that ended without a usable bound (counted for the report).

@@ -96,18 +96,18 @@ SolveResult SolveSimilarity(const SimilarityData& data, const SolveOptions& opti
           ? start + std::chrono::duration_cast<Clock::duration>(
                         std::chrono::duration<double>(options.time_limit_s))
           : Clock::time_point::max();
+  ModuleOptions module_options = options.module;
+  module_options.deadline = deadline;
+  SimilarityModule module(data, module_options);  // builds the pairwise tables once
   Candidate best = RansacSimilarity(data, ro);
   {
-    ScaleBounds bounds(data);
     const std::vector<std::uint8_t> all(n, 1);
-    Candidate guided = GuidedSearch(data, bounds, all, 32, 64, options.seed + 1, deadline);
+    Candidate guided =
+        GuidedSearch(data, module.scale_bounds(), all, 32, 64, options.seed + 1, deadline);
     if (guided.inliers.size() > best.inliers.size()) best = std::move(guided);
   }
   res.ransac_inliers = static_cast<int>(best.inliers.size());
 
-  ModuleOptions module_options = options.module;
-  module_options.deadline = deadline;
-  SimilarityModule module(data, module_options);
   std::optional<bnb::Incumbent<SimilarityModel>> initial;
   if (!best.inliers.empty()) {
     bnb::Incumbent<SimilarityModel> inc;

@@ -13,6 +13,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using detail::ParseDouble;
+using detail::ParseFinite;
 using detail::Trim;
 
 // Builds "path:line: what".
@@ -23,24 +24,6 @@ Status LineError(const std::string& path, std::size_t line, const std::string& w
 }
 
 bool IsSkippable(std::string_view trimmed) { return trimmed.empty() || trimmed.front() == '#'; }
-
-// Parses a finite double or reports which field failed.
-bool ParseFinite(std::string_view tok, double* out, std::string* why, std::string_view field) {
-  const auto v = ParseDouble(tok);
-  std::ostringstream os;
-  if (!v) {
-    os << field << ": '" << tok << "' is not a number";
-    *why = os.str();
-    return false;
-  }
-  if (!std::isfinite(*v)) {
-    os << field << ": '" << tok << "' is not finite (NaN/inf)";
-    *why = os.str();
-    return false;
-  }
-  *out = *v;
-  return true;
-}
 
 std::string Quoted(std::string_view field, std::string_view tok, std::string_view what) {
   std::ostringstream os;

@@ -76,20 +76,7 @@ bool SplitCsv(std::string_view line, std::vector<std::string>* fields, std::stri
 
 // Parses a finite number into *out, or sets *why.
 bool ParseNumber(const std::string& tok, std::string_view field, double* out, std::string* why) {
-  const auto v = detail::ParseDouble(tok);
-  std::ostringstream os;
-  if (!v) {
-    os << field << ": '" << tok << "' is not a number";
-    *why = os.str();
-    return false;
-  }
-  if (!std::isfinite(*v)) {
-    os << field << ": '" << tok << "' is not finite (NaN/inf)";
-    *why = os.str();
-    return false;
-  }
-  *out = *v;
-  return true;
+  return detail::ParseFinite(tok, out, why, field);
 }
 
 bool CheckLatLon(double lat, double lon, std::string* why) {

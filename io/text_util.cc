@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -103,4 +104,21 @@ std::vector<std::string_view> SplitLines(std::string_view text) {
   }
   return lines;
 }
+bool ParseFinite(std::string_view tok, double* out, std::string* why, std::string_view field) {
+  const auto v = ParseDouble(tok);
+  std::ostringstream os;
+  if (!v) {
+    os << field << ": '" << tok << "' is not a number";
+    *why = os.str();
+    return false;
+  }
+  if (!std::isfinite(*v)) {
+    os << field << ": '" << tok << "' is not finite (NaN/inf)";
+    *why = os.str();
+    return false;
+  }
+  *out = *v;
+  return true;
+}
+
 }  // namespace certigeo::io::detail

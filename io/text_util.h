@@ -21,6 +21,8 @@ std::optional<double> ParseDouble(std::string_view s);
 std::optional<std::int64_t> ParseInt64(std::string_view s);
 std::optional<std::uint64_t> ParseUint64(std::string_view s);
 std::optional<std::uint32_t> ParseUint32(std::string_view s);
+/// Parses a finite double into *out; otherwise explains in *why, naming `field`.
+bool ParseFinite(std::string_view tok, double* out, std::string* why, std::string_view field);
 
 /// Reads a whole file.  Returns nullopt (and fills *why) on failure.
 std::optional<std::string> ReadFile(const std::string& path, std::string* why);

@@ -69,17 +69,6 @@ namespace {
 // step lengths of the ill-posed hinf problems flip on that round-off.
 constexpr int kRawCongruenceDim = 4;
 
-// Z = L^-1 Z for lower triangular L, n x n column-major.
-void LowerSolveInPlace(const double* L, int n, double* Z) {
-  for (int i = 0; i < n; ++i) {
-    const double a = 1.0 / L[i + i * n];
-    for (int j = 0; j < n; ++j) {
-      double* z = Z + j * n;
-      const double b = (z[i] *= a);
-      for (int r = i + 1; r < n; ++r) z[r] -= b * L[r + i * n];
-    }
-  }
-}
 
 }  // namespace
 
@@ -304,6 +293,17 @@ void ArrowSolve(const Eigen::Ref<const Eigen::VectorXd>& lambda,
   const double u0 = (l0 * v[0] - lambda.tail(n - 1).dot(v.tail(n - 1))) / det;
   u.tail(n - 1) = (v.tail(n - 1) - u0 * lambda.tail(n - 1)) / l0;
   u[0] = u0;
+}
+
+void LowerSolveInPlace(const double* L, int n, double* Z) {
+  for (int i = 0; i < n; ++i) {
+    const double a = 1.0 / L[i + i * n];
+    for (int j = 0; j < n; ++j) {
+      double* z = Z + j * n;
+      const double b = (z[i] *= a);
+      for (int r = i + 1; r < n; ++r) z[r] -= b * L[r + i * n];
+    }
+  }
 }
 
 }  // namespace certigeo::sdp::internal

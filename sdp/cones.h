@@ -88,4 +88,8 @@ void JordanProduct(const Eigen::Ref<const Eigen::VectorXd>& a,
 void ArrowSolve(const Eigen::Ref<const Eigen::VectorXd>& lambda,
                 const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> u);
 
+/// Z = L^-1 Z for a lower triangular n x n L, column-major raw arrays; reciprocal pivots in
+/// Eigen's order, so small-block results stay bit-identical to the Eigen path.
+void LowerSolveInPlace(const double* L, int n, double* Z);
+
 }  // namespace certigeo::sdp::internal

@@ -174,14 +174,7 @@ constexpr int kSmallInverseDim = 4;
 void InverseFromCholeskySmall(const double* L, int n, double* Z) {
   for (int i = 0; i < n * n; ++i) Z[i] = 0.0;
   for (int i = 0; i < n; ++i) Z[i + i * n] = 1.0;
-  for (int i = 0; i < n; ++i) {
-    const double a = 1.0 / L[i + i * n];
-    for (int j = 0; j < n; ++j) {
-      double* z = Z + j * n;
-      const double b = (z[i] *= a);
-      for (int r = i + 1; r < n; ++r) z[r] -= b * L[r + i * n];
-    }
-  }
+  LowerSolveInPlace(L, n, Z);
   for (int i = n - 1; i >= 0; --i) {
     const double a = 1.0 / L[i + i * n];
     for (int j = 0; j < n; ++j) {

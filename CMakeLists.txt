@@ -28,6 +28,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(NLopt 2.7 REQUIRED)
+# Peers of the comparison tool (OpenGV RANSAC, OpenCV solvePnPRansac / findEssentialMat).
+find_package(opengv REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d)
 
 add_subdirectory(sdp)
 add_subdirectory(bnb)

@@ -25,3 +25,7 @@ if(TARGET certigeo_cli_tests)
   add_dependencies(certigeo_cli_tests certigeo)
 endif()
 certigeo_test_folder(certigeo_similarity_tests similarity certigeo_similarity)
+# Problem modules that are not there yet are skipped by certigeo_test_folder (no *_test.cc).
+certigeo_test_folder(certigeo_absolute_pose_tests absolute_pose certigeo_absolute_pose)
+certigeo_test_folder(certigeo_relative_pose_tests relative_pose certigeo_relative_pose)
+certigeo_test_folder(certigeo_triangulation_tests triangulation certigeo_triangulation)

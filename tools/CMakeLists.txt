@@ -1,14 +1,11 @@
-add_executable(certigeo
-  certigeo_main.cc
-  cmd_sdp.cc
-  cmd_solve.cc
-  cmd_register_gps.cc
-  cmd_bench.cc
-  cmd_bench_similarity.cc
-  ${PROJECT_SOURCE_DIR}/bench/sdp_generators.cc
-  ${PROJECT_SOURCE_DIR}/bench/csdp_runner.cc
-  ${PROJECT_SOURCE_DIR}/bench/similarity_scenes.cc
-)
+# Every tools/*.cc registers its own subcommand (tools/registry.h), and bench/*.cc holds the
+# scene generators and peers the benchmarks use; both are compiled into the executable.
+file(GLOB tool_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
+     ${PROJECT_SOURCE_DIR}/bench/*.cc)
+add_executable(certigeo ${tool_sources})
 target_include_directories(certigeo PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(certigeo PRIVATE certigeo_sdp certigeo_similarity certigeo_io nlohmann_json::nlohmann_json CLI11::CLI11)
+get_property(problem_libraries GLOBAL PROPERTY CERTIGEO_PROBLEM_LIBRARIES)
+target_link_libraries(certigeo PRIVATE certigeo_sdp certigeo_io ${problem_libraries}
+                      nlohmann_json::nlohmann_json CLI11::CLI11
+                      opengv ${OpenCV_LIBS})
 certigeo_warnings(certigeo)

@@ -7,10 +7,9 @@ int main(int argc, char** argv) {
   CLI::App app{"certigeo: robust geometric vision solved to a certified global optimum"};
   app.require_subcommand(1);
   int exit_code = certigeo::cli::kExitCertified;
-  certigeo::cli::RegisterSolveCommand(&app, &exit_code);
-  certigeo::cli::RegisterRegisterGpsCommand(&app, &exit_code);
-  certigeo::cli::RegisterSdpCommand(&app, &exit_code);
-  certigeo::cli::RegisterBenchCommand(&app, &exit_code);
+  for (const auto& [name, registration] : certigeo::cli::TopCommands()) {
+    registration(&app, &exit_code);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

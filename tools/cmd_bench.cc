@@ -498,11 +498,7 @@ int Run(const BenchArgs& args) {
   return EmitBenchReport(md, j, args.json, args.out, "certigeo bench sdp", kExitCertified);
 }
 
-}  // namespace
-
-void RegisterBenchCommand(CLI::App* app, int* exit_code) {
-  CLI::App* bench = app->add_subcommand("bench", "Benchmarks");
-  bench->require_subcommand(1);
+void RegisterBenchSdpCommand(CLI::App* bench, int* exit_code) {
   auto args = std::make_shared<BenchArgs>();
   CLI::App* cmd = bench->add_subcommand(
       "sdp", "Time the embedded SDP solver against the csdp binary on SDPLIB and generated SDPs");
@@ -518,7 +514,18 @@ void RegisterBenchCommand(CLI::App* app, int* exit_code) {
                   "in-process solves of the 1x1 SDP for the microsecond timing")
       ->capture_default_str();
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
-  RegisterBenchSimilarityCommand(bench, exit_code);
 }
+
+// `certigeo bench` itself: a container for every registered benchmark.
+void RegisterBenchRoot(CLI::App* app, int* exit_code) {
+  CLI::App* bench = app->add_subcommand("bench", "Benchmarks (each prints ratios against a peer)");
+  bench->require_subcommand(1);
+  for (const auto& [name, registration] : BenchCommands()) registration(bench, exit_code);
+}
+
+const bool kRegisteredSdp = RegisterBenchCommand("sdp", &RegisterBenchSdpCommand);
+const bool kRegisteredRoot = RegisterTopCommand("bench", &RegisterBenchRoot);
+
+}  // namespace
 
 }  // namespace certigeo::cli

@@ -565,8 +565,6 @@ int Run(const SimBenchArgs& args) {
                          all_certified ? kExitCertified : kExitUncertified);
 }
 
-}  // namespace
-
 void RegisterBenchSimilarityCommand(CLI::App* bench, int* exit_code) {
   auto args = std::make_shared<SimBenchArgs>();
   CLI::App* cmd = bench->add_subcommand(
@@ -587,5 +585,9 @@ void RegisterBenchSimilarityCommand(CLI::App* bench, int* exit_code) {
       ->capture_default_str();
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }
+
+const bool kRegistered = RegisterBenchCommand("similarity", &RegisterBenchSimilarityCommand);
+
+}  // namespace
 
 }  // namespace certigeo::cli

@@ -119,8 +119,6 @@ int Run(const RegisterArgs& args) {
   return result.status == "optimal" ? kExitCertified : kExitUncertified;
 }
 
-}  // namespace
-
 void RegisterRegisterGpsCommand(CLI::App* app, int* exit_code) {
   auto args = std::make_shared<RegisterArgs>();
   CLI::App* cmd = app->add_subcommand(
@@ -139,5 +137,9 @@ void RegisterRegisterGpsCommand(CLI::App* app, int* exit_code) {
   cmd->add_option("--threads", args->threads, "worker threads (0 = all cores)");
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }
+
+const bool kRegistered = RegisterTopCommand("register-gps", &RegisterRegisterGpsCommand);
+
+}  // namespace
 
 }  // namespace certigeo::cli

@@ -97,8 +97,6 @@ int Run(const SdpArgs& args) {
   return verified ? kExitCertified : kExitUncertified;
 }
 
-}  // namespace
-
 void RegisterSdpCommand(CLI::App* app, int* exit_code) {
   auto args = std::make_shared<SdpArgs>();
   CLI::App* cmd = app->add_subcommand(
@@ -114,5 +112,9 @@ void RegisterSdpCommand(CLI::App* app, int* exit_code) {
       ->capture_default_str();
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }
+
+const bool kRegistered = RegisterTopCommand("sdp", &RegisterSdpCommand);
+
+}  // namespace
 
 }  // namespace certigeo::cli

@@ -1,0 +1,104 @@
+// certigeo::triangulation — certifiably optimal robust multiview triangulation by SDP
+// relaxation (Härenstam-Nielsen et al., CVPR 2023).
+//
+// Given calibrated cameras (world-to-camera: x_cam = R X + t, x ~ K x_cam) and one pixel
+// observation per camera, find X minimizing the truncated least-squares (TLS) cost
+//
+//     sum_i min( ||pi(K_i (R_i X + t_i)) - x_i||^2 , c_i ),   c_i = threshold_px_i^2  (px^2),
+//
+// a view being an inlier when its squared reprojection error is below c_i (and its depth is
+// positive).  Relaxations: T (epipolar), TF (fractional), RT (robust epipolar), RTF (robust
+// fractional); "auto" runs RT and falls back to RTF when RT is not tight.
+//
+// Certified means: the relaxed solution is rank one (lambda_2 / lambda_1 < rank_tol) AND the
+// TLS cost of the recovered, refined point equals the relaxation's lower bound to cost_rel_tol.
+// Otherwise the point comes from rounding and `certified` is false, with the bound and gap.
+//
+// This header is the module's public API (CLI, benchmarks, `triangulate-model`, Python).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace certigeo::triangulation {
+
+struct Camera {
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  ///< world-to-camera
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+};
+
+enum class Relaxation { T, TF, RT, RTF, Auto };
+/// "t", "tf", "rt", "rtf", "auto" <-> enum; ParseRelaxation returns false on anything else.
+bool ParseRelaxation(const std::string& name, Relaxation* out);
+std::string RelaxationName(Relaxation r);
+
+struct TriangulationProblem {
+  std::vector<Camera> cameras;
+  std::vector<Eigen::Vector2d> observations;  ///< one per camera, pixels (origin at the corner)
+  std::vector<double> threshold_px;           ///< one per camera (c_i = threshold_px_i^2)
+  Relaxation relaxation = Relaxation::Auto;
+
+  int size() const { return static_cast<int>(cameras.size()); }
+  /// >= 2 views, equal lengths, finite numbers, valid K (upper triangular, positive focal
+  /// lengths), R a rotation, thresholds > 0.  False + message otherwise.
+  bool Validate(std::string* why) const;
+};
+
+struct SolveOptions {
+  double rank_tol = 1e-6;       ///< lambda_2 / lambda_1 below this counts as rank one
+  double cost_rel_tol = 1e-5;   ///< |cost - bound| / max(cost, 1) below this certifies
+  bool refine = true;           ///< NLopt refinement of the reprojection error on the inliers
+  bool dual_certificate_first = true;  ///< try local candidate + dual certificate before the SDP
+  double time_limit_s = 0.0;    ///< 0 = none
+};
+
+struct TriangulationResult {
+  std::string status;               ///< "certified", "not_tight", "numerical_error",
+                                    ///< "invalid_input"
+  bool certified = false;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  std::vector<int> inliers;         ///< 0-based view indices, ascending
+  double cost = 0.0;                ///< TLS cost of `point`, px^2
+  double lower_bound = 0.0;         ///< relaxation optimum (a valid lower bound), px^2
+  double gap = 0.0;                 ///< cost - lower_bound (px^2)
+  Relaxation relaxation_used = Relaxation::RT;
+  std::vector<double> eigenvalues;  ///< top eigenvalues of the relaxed solution, descending
+  std::vector<double> errors_px;    ///< reprojection error per view (inf for non-positive depth)
+  int sdp_iterations = 0;
+  bool dual_certificate = false;    ///< certified without a full SDP solve
+  double time_s = 0.0;
+  std::string message;
+};
+
+/// Validates, then solves with problem.relaxation.
+TriangulationResult Triangulate(const TriangulationProblem& problem, const SolveOptions& options);
+
+/// The TLS cost (px^2) of a point, and the per-view squared errors' inlier set.
+double TlsCost(const TriangulationProblem& problem, const Eigen::Vector3d& X,
+               std::vector<int>* inliers = nullptr);
+
+/// Linear-eigen (DLT) triangulation on the given views (all if empty); false if degenerate.
+bool TriangulateDlt(const TriangulationProblem& problem, const std::vector<int>& views,
+                    Eigen::Vector3d* X);
+
+/// The paper's exhaustive MLESAC baseline: every view pair triangulated with the two-view T
+/// relaxation, scored by TLS, refined on its inliers; the best point.
+TriangulationResult TriangulateMlesac(const TriangulationProblem& problem,
+                                      const SolveOptions& options);
+
+/// The simulation of the paper's Sec. 6.1 (deterministic in `seed`): n cameras on a sphere of
+/// radius 2 looking at the origin, a point in the unit cube, Reichstag intrinsics (W = 2108,
+/// H = 1162, f = 1012.0027, p = (1054, 581)), Gaussian noise sigma_px, `num_outliers` views
+/// replaced by uniform image points, threshold 200 px.
+struct SyntheticTrack {
+  TriangulationProblem problem;
+  Eigen::Vector3d truth = Eigen::Vector3d::Zero();
+  std::vector<int> planted_inliers;
+};
+SyntheticTrack MakeSyntheticTrack(int n, int num_outliers, double sigma_px, std::uint64_t seed);
+
+}  // namespace certigeo::triangulation

@@ -38,6 +38,12 @@ bool SimilarityData::Validate(std::string* why) const {
     *why = "a similarity needs at least 3 point pairs, got " + std::to_string(source.size());
     return false;
   }
+  if (source.size() > static_cast<size_t>(kMaxSimilarityPairs)) {
+    *why = "too many point pairs (" + std::to_string(source.size()) + "): at most " +
+           std::to_string(kMaxSimilarityPairs) +
+           " are accepted (the pairwise tables grow as N^2); subsample the input";
+    return false;
+  }
   for (size_t i = 0; i < source.size(); ++i) {
     if (!source[i].allFinite() || !target[i].allFinite()) {
       *why = "point pair " + std::to_string(i) + " has a non-finite coordinate";

@@ -20,6 +20,11 @@ enum class Formulation {
   Faithful,       ///< the paper's Eq. 8: squared residual as a 4x4 LMI, one global M
 };
 
+/// Largest accepted problem: the pairwise scale tables take 16 bytes per ordered pair
+/// (20000 pairs -> 6.4 GB); past it Validate fails with a clear message instead of running out
+/// of memory.
+constexpr int kMaxSimilarityPairs = 20000;
+
 struct SimilarityData {
   Points source;                 ///< u_i
   Points target;                 ///< v_i
@@ -28,7 +33,7 @@ struct SimilarityData {
   double scale_max = 5.0;
 
   int size() const { return static_cast<int>(source.size()); }
-  /// Checks sizes (>= 3 pairs, equal lengths), finiteness, epsilon > 0, 0 < scale_min <=
+  /// Checks sizes (>= 3 pairs, at most kMaxSimilarityPairs, equal lengths), finiteness, epsilon > 0, 0 < scale_min <=
   /// scale_max, and that the source points are not all (nearly) collinear, where the rotation
   /// about the line is undetermined.  On failure returns false with a message in *why.
   bool Validate(std::string* why) const;

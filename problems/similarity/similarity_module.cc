@@ -32,9 +32,18 @@ SimilarityModule::ComboResult SimilarityModule::Combinatorial(
     r.ub_consensus = trivial;
     return r;
   }
+  // One pass is O(N^2 log N): on large problems check the clock so that a time limit is kept
+  // within a small margin (an interrupted pass proves nothing and is reported as such).
+  const auto out_of_time = [&](int j) {
+    return (j & 63) == 63 && std::chrono::steady_clock::now() >= options_.deadline;
+  };
   if (fixed_in.empty()) {
     r.ub_consensus = 0;
     for (int j = 0; j < n; ++j) {
+      if (out_of_time(j)) {
+        r.complete = false;
+        return r;
+      }
       if (!allowed[j]) continue;
       r.value[j] = bounds_.MaxConsensusWith(j, allowed, {});
       r.ub_consensus = std::max(r.ub_consensus, r.value[j]);
@@ -48,6 +57,10 @@ SimilarityModule::ComboResult SimilarityModule::Combinatorial(
           std::min(r.ub_consensus, bounds_.MaxConsensusWith(fixed_in[a], allowed, fixed_in));
     }
     for (int j = 0; j < n; ++j) {
+      if (out_of_time(j)) {
+        r.complete = false;
+        return r;
+      }
       if (state[j] == bnb::Fix::Free) r.value[j] = bounds_.MaxConsensusWith(j, allowed, fixed_in);
       if (state[j] == bnb::Fix::Zero) r.value[j] = r.ub_consensus;
     }
@@ -83,6 +96,10 @@ bnb::Evaluation<SimilarityModel> SimilarityModule::Evaluate(const bnb::Node& nod
   bnb::Evaluation<SimilarityModel> ev;
   ev.status = bnb::BoundStatus::Valid;
   const ComboResult combo = Combinatorial(node.state);
+  if (!combo.complete) {
+    ev.status = bnb::BoundStatus::Failed;  // out of time: the node keeps its inherited bound
+    return ev;
+  }
   if (combo.ub_consensus <= 0) {
     ev.status = bnb::BoundStatus::Infeasible;  // the fixed inliers admit no common scale
     return ev;
@@ -215,6 +232,7 @@ std::vector<bnb::Fixing> SimilarityModule::Preprocess(double cutoff) const {
   for (bool changed = true; changed && std::chrono::steady_clock::now() < options_.deadline;) {
     changed = false;
     const ComboResult combo = Combinatorial(state);
+    if (!combo.complete) break;
     for (int j = 0; j < n; ++j) {
       if (state[j] == bnb::Fix::Free && combo.value[j] <= n - cutoff) {
         state[j] = bnb::Fix::One;

@@ -58,6 +58,7 @@ class SimilarityModule {
   struct ComboResult {
     int ub_consensus = 0;              // bound on the consensus in the subtree
     std::vector<int> value;            // per point: bound with that point inlier (-1: outlier)
+    bool complete = true;              // false: stopped at the deadline, proves nothing
   };
   ComboResult Combinatorial(const std::vector<bnb::Fix>& state) const;
   std::optional<bnb::Incumbent<Model>> MakeIncumbent(const SimilarityModel& model) const;

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 #include "bnb/branch_and_bound.h"
 #include "problems/similarity/incumbent_search.h"
 #include "sdp/solver.h"
@@ -13,15 +15,51 @@ namespace certigeo::similarity {
 bool RefineOnInliers(const SimilarityData& data, const std::vector<int>& inliers,
                      SimilarityModel* out, double* relaxed_cost) {
   if (inliers.size() < 3) return false;
-  // min tau s.t. (tau, stacked residuals) in SOC, alpha I4 + L(S) >= 0, scale range.
   const int k = static_cast<int>(inliers.size());
+  // sum_i ||S u_i + t - v_i||^2 = y'Qy - 2b'y + c in y = (S row-major, t).  Written through
+  // an eigen-factor of the 12x12 Gram matrix Q, the cone has dimension 13 for any number of
+  // inliers (one row per point would make a (1+3k)-dimensional cone, dense in the solver):
+  //   cost(y) = ||F y - g||^2 + rest,  F = sqrt(L) V', g = F Q^+ b,  rest = cost(Q^+ b).
+  Eigen::Matrix<double, 12, 12> Q = Eigen::Matrix<double, 12, 12>::Zero();
+  Eigen::Matrix<double, 12, 1> b = Eigen::Matrix<double, 12, 1>::Zero();
+  for (int i : inliers) {
+    Eigen::Matrix<double, 3, 12> A = Eigen::Matrix<double, 3, 12>::Zero();
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) A(r, 3 * r + c) = data.source[i][c];
+      A(r, 9 + r) = 1.0;
+    }
+    Q.noalias() += A.transpose() * A;
+    b.noalias() += A.transpose() * data.target[i];
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>> eig(Q);
+  const double floor = 1e-12 * std::max(1.0, eig.eigenvalues().maxCoeff());
+  Eigen::Matrix<double, 12, 12> F = Eigen::Matrix<double, 12, 12>::Zero();
+  Eigen::Matrix<double, 12, 12> Qpinv = Eigen::Matrix<double, 12, 12>::Zero();
+  for (int e = 0; e < 12; ++e) {
+    const double lambda = eig.eigenvalues()[e];
+    if (lambda <= floor) continue;
+    F.row(e) = std::sqrt(lambda) * eig.eigenvectors().col(e).transpose();
+    Qpinv += eig.eigenvectors().col(e) * eig.eigenvectors().col(e).transpose() / lambda;
+  }
+  const Eigen::Matrix<double, 12, 1> y_ls = Qpinv * b;
+  const Eigen::Matrix<double, 12, 1> g = F * y_ls;
+  double rest = 0.0;  // the unconstrained least-squares residual, summed directly (stable)
+  for (int i : inliers) {
+    const Eigen::Vector3d& u = data.source[i];
+    for (int r = 0; r < 3; ++r) {
+      const double pred = y_ls[3 * r] * u[0] + y_ls[3 * r + 1] * u[1] + y_ls[3 * r + 2] * u[2] +
+                          y_ls[9 + r];
+      rest += (pred - data.target[i][r]) * (pred - data.target[i][r]);
+    }
+  }
+  // min tau s.t. (tau, F y - g) in SOC, alpha I4 + L(S) >= 0, scale range.
   const int tau = 13;
   sdp::ConicProblem p;
   p.A.resize(14);
   p.c = Eigen::VectorXd::Zero(14);
   p.c[tau] = 1.0;
   p.cones = {{sdp::ConeKind::PSD, 4}, {sdp::ConeKind::Nonnegative, 2},
-             {sdp::ConeKind::SecondOrder, 1 + 3 * k}};
+             {sdp::ConeKind::SecondOrder, 13}};
   AddOrbitopeMap(0, 0, &p.A);
   for (int d = 0; d < 4; ++d) p.A[12].Add(0, d, d, 1.0);
   p.A[12].Add(1, 0, 0, 1.0);
@@ -29,15 +67,12 @@ bool RefineOnInliers(const SimilarityData& data, const std::vector<int>& inliers
   p.A[12].Add(1, 1, 1, -1.0);
   p.A0.Add(1, 1, 1, -data.scale_max);
   p.A[tau].Add(2, 0, 0, 1.0);
-  for (int q = 0; q < k; ++q) {
-    const Eigen::Vector3d& u = data.source[inliers[q]];
-    const Eigen::Vector3d& v = data.target[inliers[q]];
-    for (int r = 0; r < 3; ++r) {
-      const int row = 1 + 3 * q + r;
-      for (int c = 0; c < 3; ++c) p.A[3 * r + c].Add(2, row, row, u[c]);
-      p.A[9 + r].Add(2, row, row, 1.0);
-      p.A0.Add(2, row, row, v[r]);
+  for (int e = 0; e < 12; ++e) {
+    const int row = 1 + e;
+    for (int v = 0; v < 12; ++v) {
+      if (F(e, v) != 0.0) p.A[v].Add(2, row, row, F(e, v));
     }
+    p.A0.Add(2, row, row, g[e]);
   }
   p.Normalize();
   const sdp::Solution sol = sdp::Solve(p);
@@ -48,7 +83,10 @@ bool RefineOnInliers(const SimilarityData& data, const std::vector<int>& inliers
   }
   *out = ProjectToSimilarity(S, Eigen::Vector3d(sol.y[9], sol.y[10], sol.y[11]), data.scale_min,
                              data.scale_max);
-  if (relaxed_cost) *relaxed_cost = sol.cert.safe_lower_bound * std::abs(sol.cert.safe_lower_bound);
+  if (relaxed_cost) {
+    const double norm_lb = std::max(0.0, sol.cert.safe_lower_bound);
+    *relaxed_cost = norm_lb * norm_lb + rest;
+  }
   // Re-centre the translation for the projected S (least squares given s R).
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (int i : inliers) mean += data.target[i] - out->scale * (out->R * data.source[i]);

@@ -13,6 +13,11 @@
 // Certified means: the relaxed solution is rank one (lambda_2 / lambda_1 < rank_tol) AND the
 // TLS cost of the recovered, refined point equals the relaxation's lower bound to cost_rel_tol.
 // Otherwise the point comes from rounding and `certified` is false, with the bound and gap.
+// "Rank one" is also met when the relaxation's optimum is exhibited as the rank-one lift of the
+// point (dual certificate: KKT multipliers with a PSD slack).  The bound is always a verified
+// one (multipliers whose slack matrix is checked PSD, with a rigorous eigenvalue correction).
+// T and TF are the non-robust relaxations: with them `cost`, `lower_bound` and `inliers` refer
+// to the plain least-squares reprojection error over all views.
 //
 // This header is the module's public API (CLI, benchmarks, `triangulate-model`, Python).
 #pragma once
@@ -22,6 +27,8 @@
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "sdp/problem.h"
 
 namespace certigeo::triangulation {
 
@@ -76,6 +83,18 @@ struct TriangulationResult {
 
 /// Validates, then solves with problem.relaxation.
 TriangulationResult Triangulate(const TriangulationProblem& problem, const SolveOptions& options);
+
+/// The relaxation `r` (T, TF, RT or RTF; Auto means RT) of `problem` as the conic program the
+/// solver sees (TF/RTF facially reduced, dependent rows removed), in scaled units: pixels map
+/// by x -> (x - p) / f with f the largest focal length and p the mean principal point, and the
+/// objective is measured in units of the mean truncation cost mean_i(c_i).  The SDPA-convention
+/// optimum v of the returned problem (min c'y; csdp prints the same number) is the negative of
+/// the relaxation's optimum, so in px^2
+///     relaxation optimum = -v * (*objective_scale),   objective_scale = mean_i(c_i) > 0
+/// (objective_scale may be null).  Exporting it gives other solvers exactly the SDP that
+/// Triangulate() solves for that relaxation when its dual-certificate fast path does not apply.
+sdp::ConicProblem BuildRelaxationSdp(const TriangulationProblem& problem, Relaxation r,
+                                     double* objective_scale);
 
 /// The TLS cost (px^2) of a point, and the per-view squared errors' inlier set.
 double TlsCost(const TriangulationProblem& problem, const Eigen::Vector3d& X,

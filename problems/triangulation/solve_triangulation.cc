@@ -1,0 +1,294 @@
+// Triangulate(): relaxation solve, recovery, certificate; BuildRelaxationSdp().
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include <Eigen/Dense>
+
+#include "problems/triangulation/dual_certificate.h"
+#include "problems/triangulation/geometry.h"
+#include "problems/triangulation/qcqp.h"
+#include "problems/triangulation/refine.h"
+#include "problems/triangulation/relaxations.h"
+#include "problems/triangulation/triangulation.h"
+#include "sdp/solver.h"
+
+namespace certigeo::triangulation {
+
+using internal::ScaledScene;
+
+sdp::ConicProblem BuildRelaxationSdp(const TriangulationProblem& problem, Relaxation r,
+                                     double* objective_scale) {
+  const ScaledScene s = internal::MakeScaledScene(problem);
+  if (objective_scale) *objective_scale = s.px2_per_unit;
+  return internal::ToConic(internal::BuildQcqp(s, r, /*paper_form=*/false));
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// A candidate from a cheap search: every view pair triangulated (DLT), scored by the
+// objective, the best one polished on its inliers.
+Eigen::Vector3d LocalCandidate(const TriangulationProblem& problem, const ScaledScene& s,
+                               bool robust) {
+  Eigen::Vector3d best = Eigen::Vector3d::Zero();
+  double best_f = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d X;
+  if (!robust) {
+    std::vector<int> all;
+    for (int i = 0; i < s.n; ++i) all.push_back(i);
+    if (internal::DltScaled(s, s.obs, all, &X)) {
+      best = X;
+      best_f = internal::Objective(problem, false, X, nullptr);
+    }
+  }
+  for (int i = 0; i < s.n && robust; ++i) {
+    for (int j = i + 1; j < s.n; ++j) {
+      if (!internal::DltScaled(s, s.obs, {i, j}, &X)) continue;
+      const double f = internal::Objective(problem, true, X, nullptr);
+      if (f < best_f) {
+        best_f = f;
+        best = X;
+      }
+    }
+  }
+  if (!std::isfinite(best_f)) return best;
+  return internal::PolishCandidate(problem, robust, best, {});
+}
+
+// Inlier set used to lift a point into the relaxation: the TLS inliers, padded to two views
+// (the robust relaxations require sum theta_i >= 2) with the smallest errors.
+std::vector<int> LiftInliers(const TriangulationProblem& problem, const Eigen::Vector3d& X) {
+  std::vector<int> inl;
+  TlsCost(problem, X, &inl);
+  if (inl.size() >= 2) return inl;
+  std::vector<std::pair<double, int>> e;
+  for (int i = 0; i < problem.size(); ++i) {
+    Eigen::Vector2d px;
+    const double err = internal::Project(problem.cameras[i], X, &px)
+                           ? (px - problem.observations[i]).squaredNorm()
+                           : std::numeric_limits<double>::infinity();
+    e.push_back({err, i});
+  }
+  std::sort(e.begin(), e.end());
+  inl = {e[0].second, e[1].second};
+  std::sort(inl.begin(), inl.end());
+  return inl;
+}
+
+// Upper bound on tr(W) over feasible W with <C,W> <= U (objective units); see
+// dual_certificate.h: every 2x2 block [1 theta; theta theta] bounds theta to [0,1], and
+// tr(Y_i) <= 2 <M_i, Z> + 2 |x~_i|^2 theta_i for the PSD cost pieces.
+double TraceBound(const ScaledScene& s, double U) {
+  double obs = 0.0;
+  for (const auto& x : s.obs) obs += x.squaredNorm();
+  return 1.01 * (1.0 + s.n + 2.0 * std::max(U, 0.0) / s.weight + 2.0 * obs) + 1.0;
+}
+
+struct Attempt {
+  bool certified = false;
+  bool dual_certificate = false;
+  bool solver_ok = false;
+  Eigen::Vector3d X = Eigen::Vector3d::Zero();
+  double cost = std::numeric_limits<double>::infinity();
+  double bound = -std::numeric_limits<double>::infinity();  // px^2
+  std::vector<double> eigenvalues;
+  int iterations = 0;
+  std::string message;
+};
+
+bool CostMatchesBound(double cost, double bound, const SolveOptions& o) {
+  return std::isfinite(cost) && std::isfinite(bound) &&
+         std::abs(cost - bound) <= o.cost_rel_tol * std::max(cost, 1.0);
+}
+
+// The smallest TLS cost with at most one inlier: a point on one view's ray.  Every lower bound
+// for "at least two inliers" is capped by it to stay valid for the plain TLS problem.
+double OneInlierCost(const TriangulationProblem& problem) {
+  double total = 0.0, best = std::numeric_limits<double>::infinity();
+  for (double t : problem.threshold_px) total += t * t;
+  for (double t : problem.threshold_px) best = std::min(best, total - t * t);
+  return best;
+}
+
+Attempt SolveOne(const TriangulationProblem& problem, const ScaledScene& s, Relaxation r,
+                 const SolveOptions& options, const Eigen::Vector3d* candidate,
+                 Clock::time_point t0) {
+  Attempt a;
+  const bool robust = internal::IsRobust(r);
+  const internal::Qcqp q = internal::BuildQcqp(s, r, false);
+  const sdp::ConicProblem conic = internal::ToConic(q);
+  const double cap = robust ? OneInlierCost(problem) : std::numeric_limits<double>::infinity();
+  const Eigen::MatrixXd Vd = q.V.cols() > 0 ? Eigen::MatrixXd(q.V) : Eigen::MatrixXd();
+  auto reduce = [&](const Eigen::VectorXd& z) -> Eigen::VectorXd {
+    return q.V.cols() > 0 ? Eigen::VectorXd(Vd.transpose() * z) : z;
+  };
+  auto lift_cost = [&](const Eigen::Vector3d& X, Eigen::VectorXd* w, double* U) {
+    const Eigen::VectorXd z = internal::LiftPoint(s, r, X, LiftInliers(problem, X));
+    *U = q.cost.Quadratic(z);
+    *w = reduce(z);
+  };
+
+  // Fast path: the candidate's multipliers from the KKT conditions, no SDP.
+  if (candidate != nullptr && options.dual_certificate_first) {
+    a.X = *candidate;
+    a.cost = internal::Objective(problem, robust, a.X, nullptr);
+    Eigen::VectorXd w;
+    double U = 0.0;
+    lift_cost(a.X, &w, &U);
+    const internal::MultiplierBound mb =
+        internal::CertifyCandidate(conic, w, nullptr, TraceBound(s, U), 25);
+    if (mb.valid) a.bound = std::min(mb.bound * s.px2_per_unit, cap);
+    if (CostMatchesBound(a.cost, a.bound, options)) {
+      a.certified = a.dual_certificate = true;
+      a.eigenvalues = {w.squaredNorm(), 0.0};
+      a.message = "certified by the dual certificate of the local candidate";
+      return a;
+    }
+  }
+
+  sdp::Settings settings;
+  if (options.time_limit_s > 0) {
+    settings.time_limit_s = std::max(1e-3, options.time_limit_s - Seconds(t0));
+  }
+  const sdp::Solution sol = sdp::Solve(conic, settings);
+  a.iterations = sol.iterations;
+  a.solver_ok = sdp::IsOptimal(sol.status);
+  if (sol.X.blocks.empty() || sol.y.size() != conic.num_vars()) {
+    a.message = std::string("SDP solver: ") + sdp::ToString(sol.status) + " " + sol.message;
+    return a;
+  }
+  const Eigen::MatrixXd Z = internal::LiftedMatrix(q, sol.X.blocks[0]);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Z, Eigen::EigenvaluesOnly);
+  const Eigen::VectorXd ev = eig.eigenvalues();
+  const int ne = static_cast<int>(ev.size());
+  for (int k = 0; k < std::min(5, ne); ++k) a.eigenvalues.push_back(ev(ne - 1 - k));
+  const bool rank_one = a.eigenvalues.size() >= 2 && a.eigenvalues[0] > 0 &&
+                        a.eigenvalues[1] / a.eigenvalues[0] < options.rank_tol;
+
+  // Recovery: rounding, then refinement; keep the better of it and the local candidate.
+  Eigen::Vector3d Xr;
+  std::vector<int> inl;
+  if (internal::RoundSolution(s, r, Z, &Xr, &inl)) {
+    const Eigen::Vector3d Xp = internal::PolishCandidate(problem, robust, Xr, inl);
+    const double f = internal::Objective(problem, robust, Xp, nullptr);
+    if (f < a.cost || !std::isfinite(a.cost)) {
+      a.X = Xp;
+      a.cost = f;
+    }
+  }
+  // Bounds: the solver's safe one (its y is dual feasible), and the solver's y corrected to the
+  // recovered point's KKT conditions (also valid for any y; exact when tight).
+  double bound = -std::numeric_limits<double>::infinity();
+  if (std::isfinite(sol.cert.safe_upper_bound)) bound = -sol.cert.safe_upper_bound;
+  if (std::isfinite(a.cost)) {
+    Eigen::VectorXd w;
+    double U = 0.0;
+    lift_cost(a.X, &w, &U);
+    const double tb = TraceBound(s, U);
+    const internal::MultiplierBound plain = internal::BoundFromMultipliers(conic, sol.y, tb, nullptr);
+    if (plain.valid) bound = std::max(bound, plain.bound);
+    const internal::MultiplierBound mb = internal::CertifyCandidate(conic, w, &sol.y, tb);
+    if (mb.valid) bound = std::max(bound, mb.bound);
+  }
+  if (std::isfinite(bound)) a.bound = std::max(a.bound, std::min(bound * s.px2_per_unit, cap));
+  a.certified = rank_one && CostMatchesBound(a.cost, a.bound, options);
+  if (!a.solver_ok && !std::isfinite(a.bound)) {
+    a.message = std::string("SDP solver: ") + sdp::ToString(sol.status) + " " + sol.message;
+  } else if (a.certified) {
+    a.message = "certified: rank-one relaxed solution, cost equals the bound";
+  } else if (!rank_one) {
+    a.message = "relaxation not tight (rank > 1): rounded solution";
+  } else {
+    a.message = "rank-one relaxed solution but the recovered point's cost exceeds the bound "
+                "(e.g. coplanar cameras, Appendix A)";
+  }
+  return a;
+}
+
+}  // namespace
+
+TriangulationResult Triangulate(const TriangulationProblem& problem, const SolveOptions& options) {
+  const Clock::time_point t0 = Clock::now();
+  TriangulationResult res;
+  std::string why;
+  if (!problem.Validate(&why)) {
+    res.status = "invalid_input";
+    res.message = why;
+    return res;
+  }
+  const ScaledScene s = internal::MakeScaledScene(problem);
+  std::vector<Relaxation> order;
+  if (problem.relaxation == Relaxation::Auto) {
+    order = {Relaxation::RT, Relaxation::RTF};
+  } else {
+    order = {problem.relaxation};
+  }
+  Attempt best;
+  Relaxation used = order.front();
+  bool have = false;
+  std::optional<Eigen::Vector3d> candidate;
+  for (Relaxation r : order) {
+    const bool robust = internal::IsRobust(r);
+    if (options.dual_certificate_first && !candidate) {
+      candidate = LocalCandidate(problem, s, robust);
+    }
+    Attempt a = SolveOne(problem, s, r, options, candidate ? &*candidate : nullptr, t0);
+    res.sdp_iterations += a.iterations;
+    // Keep the best point; the largest valid bound (both relaxations bound the same problem).
+    if (!have || a.certified || a.cost < best.cost) {
+      const double keep_bound = have ? std::max(best.bound, a.bound) : a.bound;
+      best = a;
+      best.bound = keep_bound;
+      used = r;
+    } else {
+      best.bound = std::max(best.bound, a.bound);
+    }
+    have = true;
+    candidate = best.X;
+    if (best.certified) break;
+    if (options.time_limit_s > 0 && Seconds(t0) > options.time_limit_s) break;
+  }
+  const bool robust = internal::IsRobust(used);
+  res.relaxation_used = used;
+  res.point = best.X;
+  res.cost = internal::Objective(problem, robust, best.X, &res.inliers);
+  res.lower_bound = best.bound;
+  res.gap = res.cost - res.lower_bound;
+  res.certified = best.certified;
+  res.dual_certificate = best.dual_certificate;
+  res.eigenvalues = best.eigenvalues;
+  res.message = best.message;
+  for (int i = 0; i < problem.size(); ++i) {
+    Eigen::Vector2d px;
+    res.errors_px.push_back(internal::Project(problem.cameras[i], best.X, &px)
+                                ? (px - problem.observations[i]).norm()
+                                : std::numeric_limits<double>::infinity());
+  }
+  if (res.certified) {
+    res.status = "certified";
+  } else if (std::isfinite(res.lower_bound)) {
+    res.status = "not_tight";
+  } else {
+    res.status = "numerical_error";
+  }
+  bool in_front = false;
+  for (const Camera& cam : problem.cameras) in_front |= internal::Depth(cam, best.X) > 0.0;
+  if (!in_front) {
+    res.status = "invalid_input";
+    res.certified = false;
+    res.message = "the triangulated point lies behind every camera (check R, t conventions: "
+                  "world-to-camera x_cam = R X + t)";
+  }
+  res.time_s = Seconds(t0);
+  return res;
+}
+
+}  // namespace certigeo::triangulation

@@ -1,0 +1,159 @@
+// Triangulate(): exactness on noise-free tracks, outliers, bound validity, the certificate's
+// invariant (certified => cost equals bound) and the coplanar-cameras trap of Appendix A.
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "problems/triangulation/triangulation.h"
+#include "tests/triangulation/scene_util.h"
+
+namespace certigeo::triangulation {
+namespace {
+
+TriangulationResult SolveWith(TriangulationProblem p, Relaxation r, bool fast = true) {
+  p.relaxation = r;
+  SolveOptions o;
+  o.dual_certificate_first = fast;
+  return Triangulate(p, o);
+}
+
+TEST(Triangulate, NoiseFreeTracksAreCertifiedWithTheExactPoint) {
+  for (Relaxation r : {Relaxation::T, Relaxation::RT, Relaxation::TF, Relaxation::Auto}) {
+    for (int seed = 0; seed < 3; ++seed) {
+      const SyntheticTrack tr = MakeSyntheticTrack(4, 0, 0.0, 10 + seed);
+      const TriangulationResult res = SolveWith(tr.problem, r, /*fast=*/false);
+      EXPECT_TRUE(res.certified) << RelaxationName(r) << " seed " << seed << ": " << res.message;
+      EXPECT_LT((res.point - tr.truth).norm(), 1e-6) << RelaxationName(r);
+      EXPECT_LT(res.cost, 1e-6);
+      EXPECT_EQ(res.inliers.size(), 4u);
+    }
+  }
+}
+
+TEST(Triangulate, PlantedOutliersAreFound) {
+  for (int seed = 0; seed < 4; ++seed) {
+    SyntheticTrack tr = MakeSyntheticTrack(7, 2, 1.0, 100 + seed);
+    // 20 px instead of 200: a uniform outlier then almost never lands near the projection.
+    tr.problem.threshold_px.assign(7, 20.0);
+    const TriangulationResult res = SolveWith(tr.problem, Relaxation::Auto);
+    ASSERT_TRUE(res.certified) << res.message;
+    EXPECT_EQ(res.inliers, tr.planted_inliers);
+    EXPECT_LT((res.point - tr.truth).norm(), 0.05);
+    EXPECT_LE(res.cost, TlsCost(tr.problem, tr.truth) + 1e-9);
+    EXPECT_NEAR(res.cost, TlsCost(tr.problem, res.point), 1e-9 * (1.0 + res.cost));
+  }
+}
+
+TEST(Triangulate, LowerBoundIsValidForTruthAndRandomPoints) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> cube(-1.0, 1.0);
+  for (Relaxation r : {Relaxation::RT, Relaxation::RTF}) {
+    for (int seed = 0; seed < 3; ++seed) {
+      const int n = r == Relaxation::RTF ? 3 : 6;
+      const SyntheticTrack tr = MakeSyntheticTrack(n, 1, 30.0, 200 + seed);
+      const TriangulationResult res = SolveWith(tr.problem, r, /*fast=*/false);
+      ASSERT_TRUE(std::isfinite(res.lower_bound)) << res.message;
+      const double slack = 1e-6 * (1.0 + res.lower_bound);
+      EXPECT_LE(res.lower_bound, TlsCost(tr.problem, tr.truth) + slack);
+      EXPECT_LE(res.lower_bound, res.cost + slack);
+      for (int k = 0; k < 50; ++k) {
+        const Eigen::Vector3d X(cube(rng), cube(rng), cube(rng));
+        EXPECT_LE(res.lower_bound, TlsCost(tr.problem, X) + slack);
+      }
+    }
+  }
+}
+
+TEST(Triangulate, CertifiedMeansCostEqualsBound) {
+  int certified = 0;
+  for (int seed = 0; seed < 8; ++seed) {
+    const SyntheticTrack tr = MakeSyntheticTrack(5, seed % 3, 20.0, 300 + seed);
+    const TriangulationResult res = SolveWith(tr.problem, Relaxation::RT);
+    if (!res.certified) continue;
+    ++certified;
+    EXPECT_NEAR(res.cost, res.lower_bound, 1e-5 * std::max(res.cost, 1.0));
+    EXPECT_NEAR(res.cost, TlsCost(tr.problem, res.point), 1e-9 * (1.0 + res.cost));
+  }
+  EXPECT_GE(certified, 4);
+}
+
+TEST(Triangulate, CoplanarCamerasAreNotFalselyCertified) {
+  // All centres and the point in one plane: the epipolar relaxations are rank one at
+  // reprojections that no 3D point explains (Appendix A).  Certification must fail or, when it
+  // succeeds, the point must really attain the bound.
+  for (Relaxation r : {Relaxation::T, Relaxation::RT}) {
+    for (unsigned seed = 0; seed < 3; ++seed) {
+      Eigen::Vector3d truth;
+      const TriangulationProblem p = testing::CoplanarScene(4, 5.0, seed, &truth);
+      const TriangulationResult res = SolveWith(p, r, /*fast=*/false);
+      EXPECT_LE(res.lower_bound, res.cost + 1e-6);
+      if (r == Relaxation::T) {
+        // the bound is the sum of squared distances to the plane's image lines: well below
+        // what any point attains with 5 px noise in both coordinates
+        EXPECT_FALSE(res.certified) << "seed " << seed << ": " << res.message;
+      }
+      if (res.certified) {
+        EXPECT_NEAR(res.cost, res.lower_bound, 1e-5 * std::max(res.cost, 1.0));
+      }
+    }
+  }
+}
+
+TEST(Triangulate, FastPathAgreesWithFullSolve) {
+  for (int seed = 0; seed < 4; ++seed) {
+    const SyntheticTrack tr = MakeSyntheticTrack(6, 1, 5.0, 400 + seed);
+    const TriangulationResult fast = SolveWith(tr.problem, Relaxation::RT, true);
+    const TriangulationResult full = SolveWith(tr.problem, Relaxation::RT, false);
+    ASSERT_TRUE(full.certified) << full.message;
+    ASSERT_TRUE(fast.certified) << fast.message;
+    EXPECT_LT((fast.point - full.point).norm(), 1e-6);
+    EXPECT_NEAR(fast.lower_bound, full.lower_bound, 1e-5 * std::max(full.cost, 1.0));
+    EXPECT_EQ(fast.inliers, full.inliers);
+  }
+}
+
+TEST(Triangulate, RejectsBadInput) {
+  SyntheticTrack tr = MakeSyntheticTrack(3, 0, 1.0, 1);
+  std::string why;
+  TriangulationProblem one = tr.problem;
+  one.cameras.resize(1);
+  one.observations.resize(1);
+  one.threshold_px.resize(1);
+  EXPECT_FALSE(one.Validate(&why));
+  EXPECT_NE(why.find("at least 2 views"), std::string::npos);
+
+  TriangulationProblem nan = tr.problem;
+  nan.observations[1].x() = std::nan("");
+  EXPECT_FALSE(nan.Validate(&why));
+
+  TriangulationProblem badR = tr.problem;
+  badR.cameras[0].R *= 1.1;
+  EXPECT_FALSE(badR.Validate(&why));
+  EXPECT_NE(why.find("rotation"), std::string::npos);
+
+  TriangulationProblem badK = tr.problem;
+  badK.cameras[2].K(1, 1) = -5.0;
+  EXPECT_FALSE(badK.Validate(&why));
+  EXPECT_EQ(Triangulate(badK, SolveOptions()).status, "invalid_input");
+
+  // Observations of a point behind three forward-looking cameras (projected ignoring the
+  // sign of the depth): the only explanation lies behind every camera.
+  TriangulationProblem behind;
+  const Eigen::Vector3d Xb(0.1, 0.2, -3.0);
+  for (const Eigen::Vector3d& c : {Eigen::Vector3d(-0.5, 0, 0), Eigen::Vector3d(0.5, 0, 0),
+                                  Eigen::Vector3d(0, 0.5, 0)}) {
+    Camera cam;
+    cam.K << 1000, 0, 500, 0, 1000, 400, 0, 0, 1;
+    cam.t = -c;
+    const Eigen::Vector3d u = cam.K * (Xb + cam.t);
+    behind.cameras.push_back(cam);
+    behind.observations.push_back(u.head<2>() / u.z());
+    behind.threshold_px.push_back(5.0);
+  }
+  const TriangulationResult res = Triangulate(behind, SolveOptions());
+  EXPECT_EQ(res.status, "invalid_input") << res.message;
+  EXPECT_FALSE(res.certified);
+}
+
+}  // namespace
+}  // namespace certigeo::triangulation

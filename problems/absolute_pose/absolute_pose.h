@@ -10,6 +10,8 @@
 // ||(p_1 - u p_3, p_2 - v p_3)|| <= epsilon p_3, linear in (R, t): a second-order cone, so the
 // criterion is certified exactly (no algebraic surrogate).  The rotation is relaxed to the SO(3) orbitope
 // I4 + L(R) >= 0 (Eq. 24/25); an optional prior adds R0'R + R'R0 >= 2 cos(theta) I (Lemma 5.3).
+// The proof itself comes mostly from a search over camera centres (see docs/absolute_pose.md).
+// Every certificate is relative to a camera-centre domain (CameraCenterBall below).
 //
 // This header is the module's public API (the CLI, `certigeo compare` and the Python bindings
 // use only what is declared here).
@@ -18,11 +20,22 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
 namespace certigeo::absolute_pose {
+
+/// The camera-centre domain of a certificate: C = -R' t with ||C - center|| <= radius.  "optimal"
+/// means no pose with its camera centre in this ball has more inliers.  The default (no
+/// camera_center_box given) is centred on the bounding box of the points with a radius of 2
+/// half-diagonals, enlarged when needed to contain the RANSAC camera centre with a 50% margin;
+/// a user box [lo, hi] becomes its circumscribing ball (so the certificate covers the box).
+struct CameraCenterBall {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
 
 struct AbsolutePoseData {
   std::vector<Eigen::Vector3d> points;   ///< X_i, world frame
@@ -31,10 +44,13 @@ struct AbsolutePoseData {
   double epsilon = 2.0;                  ///< reprojection threshold in pixels
   std::optional<Eigen::Matrix3d> prior_R;///< prior rotation R0 (world-to-camera)
   double max_rotation_deg = 180.0;       ///< max angle between R and R0 (used with prior_R)
+  /// Optional camera-centre box {lo, hi} (world frame); see CameraCenterBall.
+  std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> camera_center_box;
 
   int size() const { return static_cast<int>(points.size()); }
   /// Sizes (>= 4 matches, equal lengths), finiteness, epsilon > 0, K upper triangular with
-  /// positive focal lengths, prior_R a rotation, angle in (0, 180]. False + message otherwise.
+  /// positive focal lengths, prior_R a rotation, angle in (0, 180], box lo <= hi.
+  /// False + message otherwise.
   bool Validate(std::string* why) const;
 };
 
@@ -58,6 +74,16 @@ struct SolveOptions {
   bool use_lmi = true;         ///< SO(3) orbitope LMI (false: the paper's no-LMI baseline)
   bool faithful = false;       ///< the paper's big-M formulation with one global M (baseline)
   bool refine = true;          ///< LMI least squares then NLopt reprojection refinement
+  // Switches for measuring each bound (all on by default; off never changes the optimum).
+  bool use_conflict_graph = true;  ///< pairwise subtended-angle conflicts: clique-cover bound,
+                                   ///< propagation against the incumbent, preprocessing
+  bool use_pair_cuts = true;       ///< the pairwise rotation cuts h'Rg >= c in the SDP
+  bool use_sdp = true;             ///< solve the node SDP (off: combinatorial bounds only)
+  bool use_pose_space = true;      ///< the camera-centre search with anchors (pose_space_bound.h)
+  std::int64_t pose_space_boxes = 400000;  ///< its box budget per node
+  bool use_anchor_proofs = true;   ///< preprocessing: prove RANSAC outliers outliers (needs
+                                   ///< use_pose_space)
+  int leaf_max_cubes = 20000;      ///< budget of the exact leaf decision (rotation cubes)
 };
 
 struct SolveResult {
@@ -73,6 +99,11 @@ struct SolveResult {
   int ransac_inliers = 0;        ///< consensus of the initial incumbent
   double time_s = 0.0;
   std::string message;
+  CameraCenterBall domain;       ///< the camera-centre domain the certificate refers to
+  bool on_domain_boundary = false;  ///< the final camera centre is (nearly) on the domain boundary
+  std::int64_t conflict_edges = 0;  ///< pairs that cannot both be inliers (whole domain)
+  std::int64_t pose_space_boxes = 0;  ///< boxes of the pose-space bound, all nodes
+  int preprocess_fixings = 0;
 };
 
 /// Validates, then solves to a certified optimum (or as far as the limits allow).

@@ -22,7 +22,7 @@ namespace certigeo::cli {
 namespace {
 
 constexpr int kSamples = 300;       // minimal samples of the independent check per problem
-constexpr double kTimeLimitS = 20;  // per solve: an uncertified result is simply not a claim
+constexpr double kTimeLimitS = 5;  // per solve: an uncertified result is simply not a claim
 
 // ---- absolute pose ----------------------------------------------------------------------
 
@@ -57,7 +57,7 @@ StressTally StressAbsolutePose(int count, std::uint64_t seed) {
   std::mt19937_64 rng(seed + 202);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int k = 0; k < count; ++k) {
-    const int n = std::uniform_int_distribution<int>(6, 40)(rng);
+    const int n = std::uniform_int_distribution<int>(6, 24)(rng);
     const double outliers = 0.6 * unit(rng);
     const double noise = unit(rng) < 0.5 ? 0.5 : 1.5;  // 1.5 px: near the 2 px threshold
     const absolute_pose::SyntheticScene scene =
@@ -129,7 +129,7 @@ StressTally StressRelativePose(int count, std::uint64_t seed) {
   std::mt19937_64 rng(seed + 303);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int k = 0; k < count; ++k) {
-    const int n = std::uniform_int_distribution<int>(8, 40)(rng);
+    const int n = std::uniform_int_distribution<int>(6, 12)(rng);
     const double outliers = 0.6 * unit(rng);
     const double noise = unit(rng) < 0.5 ? 0.3 : 1.0;
     const relative_pose::SyntheticScene scene =

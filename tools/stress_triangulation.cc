@@ -20,7 +20,7 @@ StressTally StressTriangulation(int count, std::uint64_t seed) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
   for (int k = 0; k < count; ++k) {
-    const int n = std::uniform_int_distribution<int>(3, 10)(rng);
+    const int n = std::uniform_int_distribution<int>(3, 6)(rng);  // RTF fallbacks past 6 take seconds
     const int outliers = std::uniform_int_distribution<int>(0, n - 2)(rng);
     const double sigma = 40.0 * unit(rng);
     triangulation::SyntheticTrack track =

@@ -234,8 +234,10 @@ TriangulationResult Triangulate(const TriangulationProblem& problem, const Solve
   Attempt best;
   Relaxation used = order.front();
   bool have = false;
+  Relaxation last_tried = order.front();
   std::optional<Eigen::Vector3d> candidate;
   for (Relaxation r : order) {
+    last_tried = r;
     const bool robust = internal::IsRobust(r);
     if (options.dual_certificate_first && !candidate) {
       candidate = LocalCandidate(problem, s, robust);
@@ -256,6 +258,9 @@ TriangulationResult Triangulate(const TriangulationProblem& problem, const Solve
     if (best.certified) break;
     if (options.time_limit_s > 0 && Seconds(t0) > options.time_limit_s) break;
   }
+  // Not certified: the bound is the best over every relaxation tried, so report the last
+  // (strongest) one rather than the one whose point happened to be kept.
+  if (!best.certified) used = last_tried;
   const bool robust = internal::IsRobust(used);
   res.relaxation_used = used;
   res.point = best.X;

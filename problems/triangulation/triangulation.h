@@ -65,14 +65,14 @@ struct SolveOptions {
 
 struct TriangulationResult {
   std::string status;               ///< "certified", "not_tight", "numerical_error",
-                                    ///< "invalid_input"
+                                    ///< "invalid_input"; "heuristic" from TriangulateMlesac
   bool certified = false;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   std::vector<int> inliers;         ///< 0-based view indices, ascending
   double cost = 0.0;                ///< TLS cost of `point`, px^2
   double lower_bound = 0.0;         ///< relaxation optimum (a valid lower bound), px^2
   double gap = 0.0;                 ///< cost - lower_bound (px^2)
-  Relaxation relaxation_used = Relaxation::RT;
+  Relaxation relaxation_used = Relaxation::RT;  ///< certified: the one that certified; else the last tried
   std::vector<double> eigenvalues;  ///< top eigenvalues of the relaxed solution, descending
   std::vector<double> errors_px;    ///< reprojection error per view (inf for non-positive depth)
   int sdp_iterations = 0;

@@ -13,7 +13,7 @@ add_library(certigeo_absolute_pose
   absolute_pose_json.cc
 )
 target_include_directories(certigeo_absolute_pose PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(certigeo_absolute_pose PUBLIC certigeo_sdp certigeo_bnb Eigen3::Eigen
+target_link_libraries(certigeo_absolute_pose PUBLIC certigeo_sdp certigeo_problem_common certigeo_bnb Eigen3::Eigen
                       nlohmann_json::nlohmann_json
                       PRIVATE NLopt::nlopt)
 certigeo_warnings(certigeo_absolute_pose)

@@ -5,25 +5,6 @@
 
 namespace certigeo::absolute_pose {
 
-void AddRotationOrbitope(int block, int first_var, std::vector<sdp::SparseBlockMatrix>* A) {
-  // L(R) of Eq. 24: for r_rc, the (row, col, coef) of its upper-triangle terms.
-  struct Term { int row, col; double coef; };
-  const std::vector<Term> terms[9] = {
-      /*r11*/ {{0, 0, 1}, {1, 1, 1}, {2, 2, -1}, {3, 3, -1}},
-      /*r12*/ {{0, 3, -1}, {1, 2, 1}},
-      /*r13*/ {{0, 2, 1}, {1, 3, 1}},
-      /*r21*/ {{0, 3, 1}, {1, 2, 1}},
-      /*r22*/ {{0, 0, 1}, {1, 1, -1}, {2, 2, 1}, {3, 3, -1}},
-      /*r23*/ {{0, 1, -1}, {2, 3, 1}},
-      /*r31*/ {{0, 2, -1}, {1, 3, 1}},
-      /*r32*/ {{0, 1, 1}, {2, 3, 1}},
-      /*r33*/ {{0, 0, 1}, {1, 1, -1}, {2, 2, -1}, {3, 3, 1}},
-  };
-  for (int k = 0; k < 9; ++k) {
-    for (const Term& term : terms[k]) (*A)[first_var + k].Add(block, term.row, term.col, term.coef);
-  }
-}
-
 namespace {
 
 // One LP row: sum_k coef_k y_k - rhs >= 0.

@@ -21,6 +21,7 @@
 #include "bnb/node.h"
 #include "problems/absolute_pose/absolute_pose.h"
 #include "problems/absolute_pose/pose_geometry.h"
+#include "problems/common/orbitope_map.h"
 #include "sdp/problem.h"
 
 namespace certigeo::absolute_pose {
@@ -40,8 +41,10 @@ struct RelaxationLayout {
   std::vector<int> z_var;      ///< per match: index of its z, or -1 when fixed
 };
 
-/// Adds L(R) of the orbitope (entry by entry) for R(r,c) = y[first_var + 3r + c].
-void AddRotationOrbitope(int block, int first_var, std::vector<sdp::SparseBlockMatrix>* A);
+/// Adds L(R) of the orbitope (Eq. 24) for R(r,c) = y[first_var + 3r + c].
+inline void AddRotationOrbitope(int block, int first_var, std::vector<sdp::SparseBlockMatrix>* A) {
+  problems::AddOrbitopeMap(block, first_var, A);
+}
 
 sdp::ConicProblem BuildRelaxation(const AbsolutePoseData& data, const PoseGeometry& geo,
                                   const std::vector<bnb::Fix>& state,

@@ -11,7 +11,7 @@ add_library(certigeo_relative_pose
   relative_pose_json.cc
 )
 target_include_directories(certigeo_relative_pose PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(certigeo_relative_pose PUBLIC certigeo_sdp certigeo_bnb Eigen3::Eigen
+target_link_libraries(certigeo_relative_pose PUBLIC certigeo_sdp certigeo_problem_common certigeo_bnb Eigen3::Eigen
                       nlohmann_json::nlohmann_json
                       PRIVATE NLopt::nlopt)
 certigeo_warnings(certigeo_relative_pose)

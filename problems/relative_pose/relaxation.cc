@@ -3,33 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "problems/common/orbitope_map.h"
 #include "sdp/solver.h"
 
 namespace certigeo::relative_pose {
-
-namespace {
-
-// L(A) of the paper's Eq. 13 for the entries of a 3x3 matrix (row-major variables first_var..),
-// scaled by `sign`, added to `block` (upper-triangle entries).
-void AddEssentialMap(int block, double sign, std::vector<sdp::SparseBlockMatrix>* A) {
-  struct Term { int row, col; double coef; };
-  const std::vector<Term> terms[9] = {
-      /*a11*/ {{0, 0, 1}, {1, 1, 1}, {2, 2, -1}, {3, 3, -1}},
-      /*a12*/ {{0, 3, -1}, {1, 2, 1}},
-      /*a13*/ {{0, 2, 1}, {1, 3, 1}},
-      /*a21*/ {{0, 3, 1}, {1, 2, 1}},
-      /*a22*/ {{0, 0, 1}, {1, 1, -1}, {2, 2, 1}, {3, 3, -1}},
-      /*a23*/ {{0, 1, -1}, {2, 3, 1}},
-      /*a31*/ {{0, 2, -1}, {1, 3, 1}},
-      /*a32*/ {{0, 1, 1}, {2, 3, 1}},
-      /*a33*/ {{0, 0, 1}, {1, 1, -1}, {2, 2, -1}, {3, 3, 1}},
-  };
-  for (int k = 0; k < 9; ++k) {
-    for (const Term& t : terms[k]) (*A)[k].Add(block, t.row, t.col, sign * t.coef);
-  }
-}
-
-}  // namespace
 
 sdp::ConicProblem BuildRelaxation(const RelativePoseData& data, int cell,
                                   const RelaxationOptions& options) {
@@ -47,7 +24,7 @@ sdp::ConicProblem BuildRelaxation(const RelativePoseData& data, int cell,
     // Z = sum y_i A_i - A0 >= 0 with A0 = -2 I: 2 I + L(E) and 2 I - L(E).
     for (double sign : {1.0, -1.0}) {
       p.cones.push_back({sdp::ConeKind::PSD, 4});
-      AddEssentialMap(block, sign, &p.A);
+      problems::AddOrbitopeMap(block, 0, &p.A, sign);  // sign * L(E), variables 0..8
       for (int d = 0; d < 4; ++d) p.A0.Add(block, d, d, -2.0);
       ++block;
     }

@@ -5,25 +5,6 @@
 
 namespace certigeo::similarity {
 
-void AddOrbitopeMap(int block, int first_var, std::vector<sdp::SparseBlockMatrix>* A) {
-  // L(A) of Eq. 13, entry by entry: for a_rc, the (row, col, coef) of its upper-triangle terms.
-  struct Term { int row, col; double coef; };
-  const std::vector<Term> terms[9] = {
-      /*a11*/ {{0, 0, 1}, {1, 1, 1}, {2, 2, -1}, {3, 3, -1}},
-      /*a12*/ {{0, 3, -1}, {1, 2, 1}},
-      /*a13*/ {{0, 2, 1}, {1, 3, 1}},
-      /*a21*/ {{0, 3, 1}, {1, 2, 1}},
-      /*a22*/ {{0, 0, 1}, {1, 1, -1}, {2, 2, 1}, {3, 3, -1}},
-      /*a23*/ {{0, 1, -1}, {2, 3, 1}},
-      /*a31*/ {{0, 2, -1}, {1, 3, 1}},
-      /*a32*/ {{0, 1, 1}, {2, 3, 1}},
-      /*a33*/ {{0, 0, 1}, {1, 1, -1}, {2, 2, -1}, {3, 3, 1}},
-  };
-  for (int k = 0; k < 9; ++k) {
-    for (const Term& term : terms[k]) (*A)[first_var + k].Add(block, term.row, term.col, term.coef);
-  }
-}
-
 std::vector<double> BigM(const SimilarityData& data, const std::vector<int>& anchors) {
   // With inlier k: ||S u_i + t - v_i|| <= ||S (u_i - u_k)|| + eps + ||v_k - v_i||, and
   // ||S x|| <= alpha |x| <= scale_max |x| on the relaxed set (S/alpha in conv SO(3)).

@@ -18,14 +18,12 @@
 
 #include "bnb/node.h"
 #include "problems/similarity/similarity_data.h"
+#include "problems/common/orbitope_map.h"
 #include "sdp/problem.h"
 
 namespace certigeo::similarity {
 
-/// The scaled-rotation LMI map L of the paper's Eq. 13 applied to a 3x3 matrix (row-major
-/// coefficients): returns, for each entry a_rc, the 4x4 symmetric coefficient matrix's upper
-/// triangle entries.
-void AddOrbitopeMap(int block, int first_var, std::vector<sdp::SparseBlockMatrix>* A);
+using problems::AddOrbitopeMap;  // L of the paper's Eq. 13 (problems/common/orbitope_map.h)
 
 struct RelaxationLayout {
   int s_var = 0;                ///< S(r,c) is y[s_var + 3r + c]

@@ -12,7 +12,9 @@ set(_fuzz_cflags -fsanitize=fuzzer-no-link,${CERTIGEO_FUZZ_SANITIZERS}
 
 # Instrument the project libraries (coverage for libFuzzer + ASan/UBSan).  Everything that links
 # them (the CLI, the harnesses) gets the sanitizer runtime through the INTERFACE link option.
-foreach(lib certigeo_sdp certigeo_bnb certigeo_io certigeo_similarity)
+foreach(lib certigeo_sdp certigeo_bnb certigeo_io certigeo_problem_common certigeo_similarity
+            certigeo_absolute_pose
+            certigeo_relative_pose certigeo_triangulation)
   target_compile_options(${lib} PRIVATE ${_fuzz_cflags})
   target_link_options(${lib} INTERFACE -fsanitize=${CERTIGEO_FUZZ_SANITIZERS})
 endforeach()
@@ -32,6 +34,8 @@ endfunction()
 
 certigeo_fuzzer(fuzz_sdpa certigeo_sdp)
 certigeo_fuzzer(fuzz_similarity_json certigeo_similarity nlohmann_json::nlohmann_json)
+certigeo_fuzzer(fuzz_problem_json certigeo_absolute_pose certigeo_relative_pose
+                certigeo_triangulation nlohmann_json::nlohmann_json)
 certigeo_fuzzer(fuzz_gps_csv certigeo_io)
 certigeo_fuzzer(fuzz_colmap_text certigeo_io)
 certigeo_fuzzer(fuzz_colmap_binary certigeo_io)

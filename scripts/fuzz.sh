@@ -12,7 +12,7 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="$ROOT/build-fuzz"
 OUT="${FUZZ_OUT:-$BUILD/fuzz-run}"
 JOBS="${FUZZ_JOBS:-$(nproc)}"
-ALL_TARGETS="fuzz_sdpa fuzz_similarity_json fuzz_gps_csv fuzz_colmap_text fuzz_colmap_binary"
+ALL_TARGETS="fuzz_sdpa fuzz_similarity_json fuzz_problem_json fuzz_gps_csv fuzz_colmap_text fuzz_colmap_binary"
 TARGETS="${FUZZ_TARGETS:-$ALL_TARGETS}"
 
 if ! command -v clang++ >/dev/null 2>&1; then

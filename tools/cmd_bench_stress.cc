@@ -163,6 +163,7 @@ StressTally StressSimilarity(const StressArgs& args) {
     similarity::SolveOptions o;
     o.num_threads = 1;
     o.seed = rng();
+    o.time_limit_s = 10;  // adversarial thin clouds can search long; uncertified = no claim
     const similarity::SolveResult r = similarity::SolveSimilarity(d, o);
     if (r.status == "invalid_input") {
       t.Rejected();

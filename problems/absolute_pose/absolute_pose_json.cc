@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "problems/common/consensus_json.h"
+
 namespace certigeo::absolute_pose {
 
 namespace {
@@ -130,15 +132,8 @@ nlohmann::json ProblemToJson(const AbsolutePoseData& data) {
 }
 
 nlohmann::json ResultToJson(const AbsolutePoseData& data, const SolveResult& r) {
-  nlohmann::json j;
-  j["kind"] = "absolute_pose";
-  j["status"] = r.status;
-  j["num_inliers"] = r.num_inliers;
-  j["inliers"] = r.inliers;
-  j["upper_bound"] = r.upper_bound;
-  j["num_points"] = data.size();
-  j["nodes"] = r.nodes;
-  j["time_s"] = r.time_s;
+  nlohmann::json j = problems::ConsensusResultJson("absolute_pose", r.status, r.num_inliers, r.inliers,
+                                                   r.upper_bound, data.size(), r.nodes, r.time_s);
   j["model"] = {{"R", Rows(r.model.R)}, {"t", {r.model.t[0], r.model.t[1], r.model.t[2]}}};
   nlohmann::json err = nlohmann::json::array();
   for (double v : r.errors_px) err.push_back(Number(v));

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "problems/common/consensus_json.h"
+
 namespace certigeo::relative_pose {
 
 namespace {
@@ -96,15 +98,8 @@ nlohmann::json ProblemToJson(const RelativePoseData& data) {
 }
 
 nlohmann::json ResultToJson(const RelativePoseData& data, const SolveResult& r) {
-  nlohmann::json j;
-  j["kind"] = "relative_pose";
-  j["status"] = r.status;
-  j["num_inliers"] = r.num_inliers;
-  j["inliers"] = r.inliers;
-  j["upper_bound"] = r.upper_bound;
-  j["num_points"] = data.size();
-  j["nodes"] = r.nodes;
-  j["time_s"] = r.time_s;
+  nlohmann::json j = problems::ConsensusResultJson("relative_pose", r.status, r.num_inliers, r.inliers,
+                                                   r.upper_bound, data.size(), r.nodes, r.time_s);
   j["model"] = {{"R", Matrix(r.model.R)},
                 {"t", {Number(r.model.t[0]), Number(r.model.t[1]), Number(r.model.t[2])}},
                 {"E", Matrix(r.model.E)}};

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "problems/common/consensus_json.h"
+
 namespace certigeo::similarity {
 
 namespace {
@@ -54,15 +56,8 @@ bool ParseSimilarityJson(const nlohmann::json& j, SimilarityData* data, std::str
 }
 
 nlohmann::json ResultToJson(const SimilarityData& data, const SolveResult& r) {
-  nlohmann::json j;
-  j["kind"] = "similarity";
-  j["status"] = r.status;
-  j["num_inliers"] = r.num_inliers;
-  j["inliers"] = r.inliers;
-  j["upper_bound"] = r.upper_bound;
-  j["num_points"] = data.size();
-  j["nodes"] = r.nodes;
-  j["time_s"] = r.time_s;
+  nlohmann::json j = problems::ConsensusResultJson("similarity", r.status, r.num_inliers, r.inliers,
+                                                   r.upper_bound, data.size(), r.nodes, r.time_s);
   auto model = [](const SimilarityModel& m) {
     nlohmann::json o;
     o["scale"] = m.scale;

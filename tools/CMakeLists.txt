@@ -5,7 +5,7 @@ file(GLOB tool_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
 add_executable(certigeo ${tool_sources})
 target_include_directories(certigeo PRIVATE ${PROJECT_SOURCE_DIR})
 get_property(problem_libraries GLOBAL PROPERTY CERTIGEO_PROBLEM_LIBRARIES)
-target_link_libraries(certigeo PRIVATE certigeo_sdp certigeo_io ${problem_libraries}
+target_link_libraries(certigeo PRIVATE certigeo_api certigeo_sdp certigeo_io ${problem_libraries}
                       nlohmann_json::nlohmann_json CLI11::CLI11
                       opengv ${OpenCV_LIBS})
 certigeo_warnings(certigeo)

@@ -5,11 +5,9 @@
 #include <memory>
 #include <string>
 
-#include "sdp/certificate.h"
-#include "sdp/sdpa_io.h"
+#include "api/sdp_result.h"
 #include "sdp/solver.h"
 #include "tools/commands.h"
-#include "tools/json_util.h"
 
 namespace certigeo::cli {
 
@@ -21,38 +19,6 @@ struct SdpArgs {
   bool verbose = false;
   sdp::Settings settings;
 };
-
-nlohmann::json ToJson(const sdp::ConicProblem& problem, const sdp::Solution& sol, bool verified,
-                      const std::string& verify_note) {
-  const auto& c = sol.cert;
-  nlohmann::json j;
-  j["status"] = sdp::ToString(sol.status);
-  j["message"] = sol.message;
-  j["primal_objective"] = Number(c.primal_obj);
-  j["dual_objective"] = Number(c.dual_obj);
-  j["gap_abs"] = Number(c.gap_abs);
-  j["gap_rel"] = Number(c.gap_rel);
-  j["res_primal"] = Number(c.res_primal);
-  j["res_dual"] = Number(c.res_dual);
-  j["min_eig_X"] = Number(c.min_eig_X);
-  j["min_eig_Z"] = Number(c.min_eig_Z);
-  j["safe_lower_bound"] = Number(c.safe_lower_bound);
-  j["safe_upper_bound"] = Number(c.safe_upper_bound);
-  j["ray_residual"] = Number(c.ray_residual);
-  nlohmann::json ex = nlohmann::json::array(), ez = nlohmann::json::array();
-  for (double v : c.block_min_eig_X) ex.push_back(Number(v));
-  for (double v : c.block_min_eig_Z) ez.push_back(Number(v));
-  j["block_min_eig_X"] = ex;
-  j["block_min_eig_Z"] = ez;
-  j["certificate_verified"] = verified;
-  if (!verified) j["certificate_note"] = verify_note;
-  j["iterations"] = sol.iterations;
-  j["solve_time_s"] = sol.time.solve_s;
-  j["setup_time_s"] = sol.time.setup_s;
-  j["num_vars"] = problem.num_vars();
-  j["num_blocks"] = problem.num_blocks();
-  return j;
-}
 
 void PrintHuman(const sdp::Solution& sol, bool verified, const std::string& note) {
   const auto& c = sol.cert;
@@ -69,32 +35,21 @@ void PrintHuman(const sdp::Solution& sol, bool verified, const std::string& note
 }
 
 int Run(const SdpArgs& args) {
-  sdp::SdpaError err;
-  auto problem = sdp::ReadSdpa(args.file, &err);
-  if (!problem) {
-    std::cerr << "certigeo sdp: " << err.message << "\n";
-    return kExitBadInput;
-  }
   sdp::Settings settings = args.settings;
   settings.verbose = args.verbose;
-  std::string why;
-  if (!settings.Validate(&why)) {
-    std::cerr << "certigeo sdp: invalid settings: " << why << "\n";
+  const api::SdpResponse r = api::SolveSdpaFile(args.file, settings);
+  if (r.outcome == api::Outcome::BadInput) {
+    std::cerr << "certigeo sdp: " << r.error << "\n";
     return kExitBadInput;
   }
-  const sdp::Solution sol = sdp::Solve(*problem, settings);
-  if (sol.status == sdp::Status::InvalidInput) {
-    std::cerr << "certigeo sdp: " << sol.message << "\n";
-    return kExitBadInput;
-  }
-  std::string note;
-  const bool verified = sdp::VerifyCertificate(*problem, sol, settings, &note);
+  const bool verified = r.outcome == api::Outcome::Certified;
   if (args.json) {
-    std::cout << ToJson(*problem, sol, verified, note).dump(2) << "\n";
+    std::cout << r.result.dump(2) << "\n";
   } else {
-    PrintHuman(sol, verified, note);
+    PrintHuman(r.solution, verified,
+               verified ? std::string() : r.result.value("certificate_note", std::string()));
   }
-  return verified ? kExitCertified : kExitUncertified;
+  return api::ExitCode(r.outcome);
 }
 
 void RegisterSdpCommand(CLI::App* app, int* exit_code) {

@@ -1,14 +1,10 @@
 // certigeo CLI — JSON helpers: non-finite doubles become null (JSON has no inf/nan).
 #pragma once
 
-#include <cmath>
-
-#include <nlohmann/json.hpp>
+#include "api/json_number.h"
 
 namespace certigeo::cli {
 
-inline nlohmann::json Number(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
+using api::Number;
 
 }  // namespace certigeo::cli

@@ -4,15 +4,17 @@
 // A file in tools/ registers itself at static-initialization time:
 //
 //   namespace {
-//   int SolveMyKind(const nlohmann::json& problem, const certigeo::cli::SolveArgs& args);
-//   const bool kRegistered = certigeo::cli::RegisterSolveKind("my_kind", &SolveMyKind);
+//   void PrintMyKind(const nlohmann::json& result);   // the human summary of `solve`
+//   const bool kRegistered = certigeo::cli::RegisterSolveKind("my_kind", &PrintMyKind);
 //   }
+//
+// Solving itself is not the CLI's business: every kind is solved by api::SolveProblem
+// (api/solve_problem.h), shared with `certigeo batch` and the Python package.
 //
 // tools/*.cc are compiled straight into the executable (not a static library), so these
 // registrations are never dropped by the linker.
 #pragma once
 
-#include <cstdint>
 #include <map>
 #include <string>
 
@@ -21,27 +23,14 @@
 
 namespace certigeo::cli {
 
-/// Options of `certigeo solve` shared by every kind; a kind reads those that apply to it.
-struct SolveArgs {
-  std::string file;                     ///< the problem file (for messages)
-  bool json = false;                    ///< print one JSON object instead of a summary
-  double time_limit_s = 0.0;            ///< 0 = none
-  bool no_lmi = false;                  ///< drop the structural LMI (paper's baseline)
-  bool no_scale_bounds = false;         ///< similarity: no pairwise scale-interval bounds
-  std::string formulation = "per_point";///< consensus kinds: per_point or faithful big-M
-  std::string export_sdpa;              ///< write the (root) relaxation in SDPA format
-  int threads = 0;                      ///< 0 = all cores
-  std::uint64_t seed = 0;               ///< incumbent search seed
-};
-
-/// Solves one parsed problem file of a given "kind" and prints the result; returns the exit
-/// code (kExitCertified / kExitUncertified / kExitBadInput, see tools/commands.h).
-using SolveKindHandler = int (*)(const nlohmann::json& problem, const SolveArgs& args);
+/// Prints the human-readable summary of a solved problem of one kind (`certigeo solve`
+/// without --json); kinds without one print their JSON.
+using SolveKindHandler = void (*)(const nlohmann::json& result);
 
 /// Adds a subcommand to `parent` (the root app, or `certigeo bench`); sets *exit_code on run.
 using CommandRegistration = void (*)(CLI::App* parent, int* exit_code);
 
-/// Registers a problem kind for `certigeo solve`; returns true (for a static initializer).
+/// Registers the summary printer of a problem kind; returns true (for a static initializer).
 bool RegisterSolveKind(const std::string& kind, SolveKindHandler handler);
 /// Registers a top-level subcommand (`certigeo NAME ...`).
 bool RegisterTopCommand(const std::string& name, CommandRegistration registration);

@@ -23,6 +23,7 @@
 
 #include "api/batch.h"
 #include "tools/commands.h"
+#include "tools/verbosity.h"
 
 namespace certigeo::cli {
 
@@ -104,7 +105,9 @@ struct Progress {
   }
 };
 
-int Run(const BatchArgs& args) {
+int Run(BatchArgs args) {
+  args.quiet = args.quiet || Quiet();
+  const bool per_problem_lines = Verbose();
   api::Shard shard;
   std::string why;
   if (!api::ParseShard(args.shard, &shard, &why)) {
@@ -169,6 +172,13 @@ int Run(const BatchArgs& args) {
       (code == 0 ? progress.certified : code == 1 ? progress.uncertified : progress.bad)++;
       if (!out.Append(result.dump())) write_failed = true;
       ++progress.done;
+      if (per_problem_lines) {
+        std::string note = "batch: line " + std::to_string(todo[k]);
+        note += " ";
+        note += result["outcome"].get<std::string>();
+        if (result.contains("error")) note += ": " + result["error"].get<std::string>();
+        std::cerr << note + "\n";
+      }
     }
   };
   if (!args.quiet) {

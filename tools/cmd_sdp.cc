@@ -8,6 +8,7 @@
 #include "api/sdp_result.h"
 #include "sdp/solver.h"
 #include "tools/commands.h"
+#include "tools/verbosity.h"
 
 namespace certigeo::cli {
 
@@ -36,7 +37,7 @@ void PrintHuman(const sdp::Solution& sol, bool verified, const std::string& note
 
 int Run(const SdpArgs& args) {
   sdp::Settings settings = args.settings;
-  settings.verbose = args.verbose;
+  settings.verbose = args.verbose || Verbose();
   const api::SdpResponse r = api::SolveSdpaFile(args.file, settings);
   if (r.outcome == api::Outcome::BadInput) {
     std::cerr << "certigeo sdp: " << r.error << "\n";

@@ -37,6 +37,7 @@
 #include "problems/triangulation/triangulation.h"
 #include "tools/commands.h"
 #include "tools/json_util.h"
+#include "tools/verbosity.h"
 
 namespace certigeo::cli {
 
@@ -590,7 +591,7 @@ int Run(const Args& args) {
   options.time_limit_s = args.time_limit_s;
   const int threads = args.threads > 0 ? args.threads
                                        : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const bool progress = !args.quiet && isatty(STDERR_FILENO);
+  const bool progress = !args.quiet && !Quiet() && isatty(STDERR_FILENO);
   const double elapsed = SolveAll(&jobs, options, threads, progress);
 
   nlohmann::json summary = Summary(jobs, elapsed, threads);

@@ -34,3 +34,16 @@ const std::map<std::string, CommandRegistration>& TopCommands() { return Mutable
 const std::map<std::string, CommandRegistration>& BenchCommands() { return MutableBenchCommands(); }
 
 }  // namespace certigeo::cli
+
+#include "tools/verbosity.h"
+
+namespace certigeo::cli {
+
+namespace {
+Verbosity g_verbosity = Verbosity::Normal;
+}  // namespace
+
+Verbosity GlobalVerbosity() { return g_verbosity; }
+void SetGlobalVerbosity(Verbosity level) { g_verbosity = level; }
+
+}  // namespace certigeo::cli

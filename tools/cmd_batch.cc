@@ -35,6 +35,7 @@ struct BatchArgs {
   int threads = 0;  // concurrent problems; 0 = all cores
   std::string shard = "0/1";
   bool quiet = false;
+  bool json = false;  // a summary object on stdout at the end
   api::SolveRequest request;
 };
 
@@ -209,6 +210,18 @@ int Run(BatchArgs args) {
   }
   if (progress.bad > 0) worst_exit = kExitBadInput;
   else if (progress.uncertified > 0) worst_exit = std::max(worst_exit, kExitUncertified);
+  if (args.json) {
+    const nlohmann::json summary = {
+        {"input", args.input},          {"out", args.out},
+        {"shard", args.shard},          {"problems", in_shard},
+        {"already_done", already},      {"solved_now", todo.size()},
+        {"certified", progress.certified.load()},
+        {"uncertified", progress.uncertified.load()},
+        {"bad_input", progress.bad.load()},
+        {"workers", workers},           {"elapsed_s", elapsed()},
+        {"exit_code", worst_exit}};
+    std::cout << summary.dump(2) << "\n";
+  }
   return worst_exit;
 }
 
@@ -237,6 +250,8 @@ void RegisterBatchCommand(CLI::App* app, int* exit_code) {
                   "time limit per problem in seconds (0 = none)");
   cmd->add_option("--seed", args->request.seed, "seed of the incumbent search");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress output");
+  cmd->add_flag("--json", args->json,
+                "print a JSON summary of this run (counts of this run's solves) to stdout");
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }
 

@@ -239,3 +239,18 @@ TEST(CliBatch, RefusesToAppendToAForeignFile) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliBatch, BenchMeasuresBothConfigurations) {
+  const CliOut r = RunCli("bench batch --problems 6 --n 20 --repeats 1 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  EXPECT_GT(j["median_s_1_worker"].get<double>(), 0.0);
+  EXPECT_GT(j["median_s_workers"].get<double>(), 0.0);
+  EXPECT_NEAR(j["speedup"].get<double>(),
+              j["median_s_1_worker"].get<double>() / j["median_s_workers"].get<double>(), 1e-9);
+  EXPECT_EQ(RunCli("bench batch --problems 0").exit_code, 2);
+}
+
+}  // namespace

@@ -9,6 +9,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The static libraries also go into the Python extension (a shared object), so they need PIC.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
 
 option(CERTIGEO_BUILD_TESTS "Build the test suite" ON)
 option(CERTIGEO_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
@@ -17,6 +20,7 @@ option(CERTIGEO_FUZZ "Build libFuzzer harnesses (clang)" OFF)
 # No -march=native: Debian's OpenGV is built for baseline x86-64 and crashes when Eigen code
 # compiled with AVX is interposed across its .so boundary (see ../shared/notes/dependencies.md).
 include(cmake/Warnings.cmake)
+include(cmake/certigeoLibrary.cmake)
 if(CERTIGEO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -37,10 +41,21 @@ add_subdirectory(bnb)
 add_subdirectory(io)
 add_subdirectory(problems)
 add_subdirectory(api)
-add_subdirectory(tools)
+option(CERTIGEO_BUILD_TOOLS "Build the certigeo command-line tool (tools/)" ON)
+if(CERTIGEO_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+option(CERTIGEO_PYTHON "Build the Python extension certigeo._core (python/, docs/python.md)" OFF)
+if(CERTIGEO_PYTHON)
+  add_subdirectory(python)
+endif()
 if(CERTIGEO_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# `cmake --install`: headers, libraries, the CLI and the CMake package (find_package(certigeo)),
+# after every library target exists; see docs/cpp_library.md.
+include(cmake/certigeoInstall.cmake)
 
 if(CERTIGEO_BUILD_TESTS)
   enable_testing()

@@ -8,9 +8,8 @@ add_library(certigeo_api STATIC
   kind_triangulation.cc
   sdp_result.cc
   batch.cc)
-target_include_directories(certigeo_api PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 get_property(problem_libraries GLOBAL PROPERTY CERTIGEO_PROBLEM_LIBRARIES)
 target_link_libraries(certigeo_api PUBLIC certigeo_sdp ${problem_libraries}
                       nlohmann_json::nlohmann_json)
-set_target_properties(certigeo_api PROPERTIES POSITION_INDEPENDENT_CODE ON)
+certigeo_library(certigeo_api)
 certigeo_warnings(certigeo_api)

@@ -8,6 +8,6 @@ add_library(certigeo_bnb STATIC
   search_state.cc
   thread_pool.cc
 )
-target_include_directories(certigeo_bnb PUBLIC ${PROJECT_SOURCE_DIR})
+certigeo_library(certigeo_bnb)
 target_link_libraries(certigeo_bnb PUBLIC Threads::Threads)
 certigeo_warnings(certigeo_bnb)

@@ -12,6 +12,6 @@ add_library(certigeo_sdp
   newton.cc
   solver.cc
 )
-target_include_directories(certigeo_sdp PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(certigeo_sdp PUBLIC Eigen3::Eigen PRIVATE ${LAPACK_LIBRARIES})
+certigeo_library(certigeo_sdp)
+target_link_libraries(certigeo_sdp PUBLIC Eigen3::Eigen PRIVATE LAPACK::LAPACK)
 certigeo_warnings(certigeo_sdp)

@@ -29,3 +29,47 @@ certigeo_test_folder(certigeo_similarity_tests similarity certigeo_similarity)
 certigeo_test_folder(certigeo_absolute_pose_tests absolute_pose certigeo_absolute_pose)
 certigeo_test_folder(certigeo_relative_pose_tests relative_pose certigeo_relative_pose)
 certigeo_test_folder(certigeo_triangulation_tests triangulation certigeo_triangulation)
+# Degenerate geometry across every kind, through the public api (docs/degenerate.md).
+certigeo_test_folder(certigeo_degenerate_tests degenerate certigeo_api)
+
+# ---- Installed package: cmake --install + a downstream find_package(certigeo) project --------
+# (tests/downstream/, docs/cpp_library.md).  Installs the whole build tree into a scratch
+# prefix, so run it after a full `cmake --build` (as ctest always is): every installed target
+# must exist.  RUN_SERIAL: it compiles a project of its own.
+add_test(NAME certigeo_downstream
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${CMAKE_BINARY_DIR}
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/downstream
+    -DPREFIX=${CMAKE_BINARY_DIR}/install-test
+    -DWORK_DIR=${CMAKE_BINARY_DIR}/downstream-test
+    -DCONFIG=$<CONFIG>
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -DEXPECT_CLI=$<TARGET_EXISTS:certigeo>
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run_downstream_test.cmake)
+set_tests_properties(certigeo_downstream PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE LABELS install)
+# ---- end of the installed-package block ------------------------------------------------------
+
+# ---- Python package: pytest over tests/python (python/, docs/python.md) ----------------------
+# -DCERTIGEO_PYTHON_EXECUTABLE=<python>: a python with numpy, pytest (and ray for the batch
+# tests), e.g. the venv's that `bash scripts/setup_python.sh [--deps-only]` prints.  With
+# -DCERTIGEO_PYTHON=ON the extension built here is tested (PYTHONPATH=<build>/python);
+# otherwise the certigeo installed in that python.
+set(CERTIGEO_PYTHON_EXECUTABLE "" CACHE FILEPATH
+    "Python that runs tests/python under CTest (scripts/setup_python.sh prints one)")
+if(CERTIGEO_PYTHON_EXECUTABLE)
+  add_test(NAME python_tests
+           COMMAND ${CERTIGEO_PYTHON_EXECUTABLE} -m pytest tests/python -q -p no:cacheprovider
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set(python_test_env "")
+  if(TARGET certigeo_python_core)
+    list(APPEND python_test_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+  endif()
+  if(TARGET certigeo)
+    list(APPEND python_test_env "CERTIGEO_BINARY=$<TARGET_FILE:certigeo>")
+  endif()
+  # RUN_SERIAL: the Ray tests start local Ray instances sized for the whole (2-core) machine.
+  set_tests_properties(python_tests PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE LABELS python
+                       ENVIRONMENT "${python_test_env}")
+endif()
+# ---- end of the Python block -----------------------------------------------------------------

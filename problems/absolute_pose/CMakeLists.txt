@@ -12,7 +12,7 @@ add_library(certigeo_absolute_pose
   solve_absolute_pose.cc
   absolute_pose_json.cc
 )
-target_include_directories(certigeo_absolute_pose PUBLIC ${PROJECT_SOURCE_DIR})
+certigeo_library(certigeo_absolute_pose)
 target_link_libraries(certigeo_absolute_pose PUBLIC certigeo_sdp certigeo_problem_common certigeo_bnb Eigen3::Eigen
                       nlohmann_json::nlohmann_json
                       PRIVATE NLopt::nlopt)

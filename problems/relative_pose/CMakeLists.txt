@@ -10,7 +10,7 @@ add_library(certigeo_relative_pose
   solve_relative_pose.cc
   relative_pose_json.cc
 )
-target_include_directories(certigeo_relative_pose PUBLIC ${PROJECT_SOURCE_DIR})
+certigeo_library(certigeo_relative_pose)
 target_link_libraries(certigeo_relative_pose PUBLIC certigeo_sdp certigeo_problem_common certigeo_bnb Eigen3::Eigen
                       nlohmann_json::nlohmann_json
                       PRIVATE NLopt::nlopt)

@@ -9,7 +9,7 @@ add_library(certigeo_similarity
   solve_similarity.cc
   similarity_json.cc
 )
-target_include_directories(certigeo_similarity PUBLIC ${PROJECT_SOURCE_DIR})
+certigeo_library(certigeo_similarity)
 target_link_libraries(certigeo_similarity PUBLIC certigeo_sdp certigeo_problem_common certigeo_bnb Eigen3::Eigen
                       nlohmann_json::nlohmann_json
                       PRIVATE NLopt::nlopt)

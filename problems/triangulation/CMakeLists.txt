@@ -2,7 +2,7 @@
 # plus the MLESAC baseline and the synthetic scenes), globbed so new files need no edit here.
 file(GLOB triangulation_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(certigeo_triangulation ${triangulation_sources})
-target_include_directories(certigeo_triangulation PUBLIC ${PROJECT_SOURCE_DIR})
+certigeo_library(certigeo_triangulation)
 target_link_libraries(certigeo_triangulation PUBLIC certigeo_sdp Eigen3::Eigen
                       nlohmann_json::nlohmann_json
                       PRIVATE NLopt::nlopt)

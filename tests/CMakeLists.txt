@@ -18,11 +18,13 @@ certigeo_test_folder(certigeo_sdp_tests sdp certigeo_sdp)
 certigeo_test_folder(certigeo_bnb_tests bnb certigeo_bnb)
 certigeo_test_folder(certigeo_io_tests io certigeo_io)
 
-# CLI tests run the real binary.
-certigeo_test_folder(certigeo_cli_tests cli nlohmann_json::nlohmann_json)
-if(TARGET certigeo_cli_tests)
-  target_compile_definitions(certigeo_cli_tests PRIVATE CERTIGEO_BINARY="$<TARGET_FILE:certigeo>")
-  add_dependencies(certigeo_cli_tests certigeo)
+# CLI tests run the real binary (not built with -DCERTIGEO_BUILD_TOOLS=OFF).
+if(TARGET certigeo)
+  certigeo_test_folder(certigeo_cli_tests cli nlohmann_json::nlohmann_json)
+  if(TARGET certigeo_cli_tests)
+    target_compile_definitions(certigeo_cli_tests PRIVATE CERTIGEO_BINARY="$<TARGET_FILE:certigeo>")
+    add_dependencies(certigeo_cli_tests certigeo)
+  endif()
 endif()
 certigeo_test_folder(certigeo_similarity_tests similarity certigeo_similarity)
 # Problem modules that are not there yet are skipped by certigeo_test_folder (no *_test.cc).

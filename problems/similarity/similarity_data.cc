@@ -60,7 +60,9 @@ bool SimilarityData::Validate(std::string* why) const {
   }
   std::vector<int> all(source.size());
   for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-  if (Spread(source, all) < 1e-9) {
+  // 1e-6, not 1e-9: the eigenvalues of an exactly collinear cloud carry round-off of about
+  // 1e-16 of the largest, i.e. a spread of ~1e-8, which used to pass as non-degenerate.
+  if (Spread(source, all) < 1e-6) {
     *why = "source points are collinear (or coincident): the rotation is undetermined";
     return false;
   }

@@ -51,7 +51,8 @@ struct TriangulationProblem {
 
   int size() const { return static_cast<int>(cameras.size()); }
   /// >= 2 views, equal lengths, finite numbers, valid K (upper triangular, positive focal
-  /// lengths), R a rotation, thresholds > 0.  False + message otherwise.
+  /// lengths), R a rotation, thresholds > 0, camera centres not all coincident (zero
+  /// baseline: the depth is undetermined).  False + message otherwise.
   bool Validate(std::string* why) const;
 };
 

@@ -1,4 +1,5 @@
 // The module's small public pieces: relaxation names, validation, TLS cost and DLT.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -85,6 +86,20 @@ bool TriangulationProblem::Validate(std::string* why) const {
       *why = "threshold_px " + std::to_string(i) + " must be a finite number > 0";
       return false;
     }
+  }
+  // Zero baseline (one camera repeated, or a camera rotating about its centre): every ray
+  // passes through the one centre, so the depth is undetermined and the solve used to return
+  // an arbitrary, possibly astronomically far point.
+  const Eigen::Vector3d c0 = -cameras[0].R.transpose() * cameras[0].t;
+  double spread = 0.0, size = c0.norm();
+  for (const Camera& cam : cameras) {
+    const Eigen::Vector3d c = -cam.R.transpose() * cam.t;
+    spread = std::max(spread, (c - c0).norm());
+    size = std::max(size, c.norm());
+  }
+  if (!(spread > 1e-9 * std::max(size, 1.0))) {
+    *why = "all camera centres coincide (zero baseline): the depth of the point is undetermined";
+    return false;
   }
   return true;
 }

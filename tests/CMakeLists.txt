@@ -22,6 +22,8 @@ certigeo_test_folder(certigeo_io_tests io certigeo_io)
 if(TARGET certigeo)
   certigeo_test_folder(certigeo_cli_tests cli nlohmann_json::nlohmann_json)
   if(TARGET certigeo_cli_tests)
+    # The SVG writer's unit tests (plot_test.cc) link it directly; the rest run the binary.
+    target_sources(certigeo_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/svg_plot.cc)
     target_compile_definitions(certigeo_cli_tests PRIVATE CERTIGEO_BINARY="$<TARGET_FILE:certigeo>")
     add_dependencies(certigeo_cli_tests certigeo)
   endif()

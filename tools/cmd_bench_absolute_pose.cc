@@ -1,8 +1,9 @@
 // `certigeo bench absolute-pose`: certified maximum-consensus absolute pose on synthetic scenes
 // (MakeSyntheticScene: 640x480, f = 800, 0.5 px noise, epsilon 2 px) over a grid of sizes and
 // outlier ratios, against our own P3P RANSAC incumbent.  Prints Markdown (or JSON) with per-cell
-// median/max time, nodes, certified count, and our inliers vs RANSAC's.  Method and measured
-// results: docs/benchmarks_absolute_pose.md.
+// median/max time, nodes, certified count, and our inliers vs RANSAC's; --plot writes the median
+// time vs N, one line per outlier ratio, as SVG.  Method and measured results:
+// docs/benchmarks_absolute_pose.md; the plot: docs/plots.md.
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
@@ -15,6 +16,7 @@
 #include "tools/bench_report.h"
 #include "tools/commands.h"
 #include "tools/json_util.h"
+#include "tools/svg_plot.h"
 
 namespace certigeo::cli {
 
@@ -28,6 +30,9 @@ struct PoseBenchArgs {
   int threads = 0;
   std::string grid = "default";
   bool ablation = false;
+  std::string plot;                              // SVG: median time vs N
+  std::vector<int> sweep_ns = {10, 20, 30};      // --grid sweep
+  std::vector<double> sweep_ratios = {0.1, 0.3, 0.5};
 };
 
 struct Cell {
@@ -36,7 +41,14 @@ struct Cell {
   double target_s = 0.0;  // issue 4's target for this cell (0 = none)
 };
 
-std::vector<Cell> Grid(const std::string& name) {
+std::vector<Cell> Grid(const PoseBenchArgs& args) {
+  const std::string& name = args.grid;
+  if (name == "sweep") {
+    std::vector<Cell> v;
+    for (int n : args.sweep_ns)
+      for (double r : args.sweep_ratios) v.push_back({n, r, 0.0});
+    return v;
+  }
   if (name == "small") return {{10, 0.3, 0.0}, {16, 0.3, 0.0}, {20, 0.45, 0.0}};
   return {{10, 0.3, 0.0}, {20, 0.3, 0.0}, {30, 0.3, 0.0},  {40, 0.45, 1.0},
           {50, 0.45, 1.0}, {100, 0.5, 10.0}};
@@ -77,7 +89,22 @@ int Run(const PoseBenchArgs& args) {
     std::cerr << "certigeo bench absolute-pose: --trials must be >= 1\n";
     return kExitBadInput;
   }
-  const std::vector<Cell> cells = Grid(args.grid);
+  for (int n : args.sweep_ns)
+    if (n < 4 || n > 2000) {
+      std::cerr << "certigeo bench absolute-pose: --ns must be in 4..2000\n";
+      return kExitBadInput;
+    }
+  for (double r : args.sweep_ratios)
+    if (!(r >= 0.0 && r <= 0.9)) {
+      std::cerr << "certigeo bench absolute-pose: --outlier-ratios must be in [0, 0.9]\n";
+      return kExitBadInput;
+    }
+  const std::vector<Cell> cells = Grid(args);
+  PlotSpec plot;
+  plot.title = "certigeo bench absolute-pose: median solve time vs N";
+  plot.x_label = "N (2D-3D correspondences)";
+  plot.y_label = "median wall time (s), log scale";
+  plot.y_log = true;
   std::ostringstream md;
   nlohmann::json j = nlohmann::json::array();
   md << "# certigeo bench absolute-pose\n\n"
@@ -135,6 +162,13 @@ int Run(const PoseBenchArgs& args) {
     }
     if (certified < args.trials) all_certified = false;
     const double med = Median(times);
+    {
+      char label[64];
+      std::snprintf(label, sizeof(label), "%.0f%% outliers", 100.0 * cell.outlier_ratio);
+      PlotSeries& series = SeriesNamed(&plot, label);
+      series.x.push_back(cell.n);
+      series.y.push_back(med);
+    }
     std::string target = "-";
     if (cell.target_s > 0.0) {
       char buf[64];
@@ -155,6 +189,15 @@ int Run(const PoseBenchArgs& args) {
   md << "\n\"ours > RANSAC\": trials where the certified inlier set is larger than the P3P RANSAC "
         "incumbent's; \"ours < RANSAC\" must be 0 (it would be a bug).\n";
   if (args.ablation) AppendAblation(args, &md, &j);
+  if (!args.plot.empty()) {
+    SortPointsByX(&plot);
+    std::string why;
+    if (!WriteLinePlotSvg(plot, args.plot, &why)) {
+      std::cerr << "certigeo bench absolute-pose: " << why << "\n";
+      return kExitBadInput;
+    }
+    std::cerr << "certigeo bench absolute-pose: wrote " << args.plot << "\n";
+  }
   return EmitBenchReport(md.str(), j, args.json, args.out, "certigeo bench absolute-pose",
                          all_certified ? kExitCertified : kExitUncertified);
 }
@@ -205,9 +248,19 @@ void RegisterBenchAbsolutePoseCommand(CLI::App* bench, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--threads", args->threads, "branch-and-bound worker threads (0 = all cores)")
       ->capture_default_str();
-  cmd->add_option("--grid", args->grid, "default (N = 10..100, incl. the issue-4 targets) or small")
-      ->check(CLI::IsMember({"default", "small"}))
+  cmd->add_option("--grid", args->grid,
+                  "default (N = 10..100, incl. the issue-4 targets), small, or sweep "
+                  "(--ns x --outlier-ratios)")
+      ->check(CLI::IsMember({"default", "small", "sweep"}))
       ->capture_default_str();
+  cmd->add_option("--ns", args->sweep_ns, "--grid sweep: numbers of correspondences")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--outlier-ratios", args->sweep_ratios, "--grid sweep: outlier ratios (0..0.9)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--plot", args->plot,
+                  "write the median time vs N (one line per outlier ratio) as SVG to this file");
   cmd->add_flag("--ablation", args->ablation,
                 "also run N = 12/16 with each bound switched off (node counts per bound)");
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });

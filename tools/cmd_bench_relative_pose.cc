@@ -1,5 +1,8 @@
 // `certigeo bench relative-pose`: the certified relative-pose search on planted synthetic
-// scenes (problems/relative_pose MakeSyntheticScene), against its own RANSAC incumbent.
+// scenes (problems/relative_pose MakeSyntheticScene), against its own RANSAC incumbent; --plot
+// writes the median time vs N, one line per outlier ratio, as SVG (docs/plots.md).
+#include <algorithm>
+#include <cstdio>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -12,6 +15,7 @@
 #include "problems/relative_pose/relative_pose.h"
 #include "tools/bench_report.h"
 #include "tools/commands.h"
+#include "tools/svg_plot.h"
 
 namespace certigeo::cli {
 
@@ -24,6 +28,9 @@ struct RelBenchArgs {
   double time_limit = 30.0;
   int threads = 0;
   std::string grid = "default";
+  std::string plot;                              // SVG: median time vs N
+  std::vector<int> sweep_ns = {8, 12, 20};       // --grid sweep
+  std::vector<double> sweep_ratios = {0.1, 0.3};
 };
 
 struct Cell {
@@ -40,7 +47,14 @@ struct CellResult {
   nlohmann::json trials = nlohmann::json::array();
 };
 
-std::vector<Cell> Grid(const std::string& name) {
+std::vector<Cell> Grid(const RelBenchArgs& args) {
+  const std::string& name = args.grid;
+  if (name == "sweep") {
+    std::vector<Cell> v;
+    for (int n : args.sweep_ns)
+      for (double r : args.sweep_ratios) v.push_back({n, r});
+    return v;
+  }
   if (name == "small") return {{8, 0.15}, {10, 0.1}, {12, 0.25}};
   return {{8, 0.15}, {10, 0.1}, {12, 0.25}, {20, 0.3}, {40, 0.5}, {70, 0.5}};
 }
@@ -58,9 +72,19 @@ double Max(const std::vector<double>& v) {
 }
 
 int Run(const RelBenchArgs& args) {
+  for (int n : args.sweep_ns)
+    if (n < 5 || n > 2000) {
+      std::cerr << "certigeo bench relative-pose: --ns must be in 5..2000\n";
+      return kExitBadInput;
+    }
+  for (double r : args.sweep_ratios)
+    if (!(r >= 0.0 && r <= 0.9)) {
+      std::cerr << "certigeo bench relative-pose: --outlier-ratios must be in [0, 0.9]\n";
+      return kExitBadInput;
+    }
   std::vector<CellResult> results;
   bool all_certified = true;
-  for (const Cell& cell : Grid(args.grid)) {
+  for (const Cell& cell : Grid(args)) {
     CellResult r{cell, {}, {}, 0, 0, 0, nlohmann::json::array()};
     for (int trial = 0; trial < args.trials; ++trial) {
       const auto scene = relative_pose::MakeSyntheticScene(cell.n, cell.outliers, 0.5, 0.004,
@@ -99,6 +123,27 @@ int Run(const RelBenchArgs& args) {
        << "/" << r.trials.size() << " | " << r.ours_more << " | " << r.ours_fewer << " |\n";
   }
   md << "\nTarget (issue 4): N = 70 at 50% outliers certified in < 10 s.\n";
+  if (!args.plot.empty()) {
+    PlotSpec plot;
+    plot.title = "certigeo bench relative-pose: median solve time vs N";
+    plot.x_label = "N (correspondences)";
+    plot.y_label = "median time (s), log scale";
+    plot.y_log = true;
+    for (const auto& r : results) {
+      char label[64];
+      std::snprintf(label, sizeof(label), "%.0f%% outliers", 100.0 * r.cell.outliers);
+      PlotSeries& series = SeriesNamed(&plot, label);
+      series.x.push_back(r.cell.n);
+      series.y.push_back(Median(r.time));
+    }
+    SortPointsByX(&plot);
+    std::string why;
+    if (!WriteLinePlotSvg(plot, args.plot, &why)) {
+      std::cerr << "certigeo bench relative-pose: " << why << "\n";
+      return kExitBadInput;
+    }
+    std::cerr << "certigeo bench relative-pose: wrote " << args.plot << "\n";
+  }
   nlohmann::json j = nlohmann::json::array();
   for (const auto& r : results) {
     j.push_back({{"n", r.cell.n}, {"outliers", r.cell.outliers}, {"median_time_s", Median(r.time)},
@@ -121,9 +166,17 @@ void RegisterBenchRelativePoseCommand(CLI::App* bench, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--threads", args->threads, "search threads (0 = all cores)")
       ->capture_default_str();
-  cmd->add_option("--grid", args->grid, "default (N = 8..70) or small")
-      ->check(CLI::IsMember({"default", "small"}))
+  cmd->add_option("--grid", args->grid, "default (N = 8..70), small, or sweep (--ns x --outlier-ratios)")
+      ->check(CLI::IsMember({"default", "small", "sweep"}))
       ->capture_default_str();
+  cmd->add_option("--ns", args->sweep_ns, "--grid sweep: numbers of correspondences")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--outlier-ratios", args->sweep_ratios, "--grid sweep: outlier ratios (0..0.9)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--plot", args->plot,
+                  "write the median time vs N (one line per outlier ratio) as SVG to this file");
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }
 

@@ -2,8 +2,9 @@
 // synthetic scenes — the paper's Table 2 grid (N = 30/40/50 x 15..75% outliers, with and without
 // the scaled-rotation LMI, and the SDP relaxation alone) and a larger grid (N up to 1000, 97%
 // outliers, a structured decoy) — against a plain 3-point RANSAC peer.  Prints Markdown (or
-// JSON) with per-cell medians and a verdict on the performance targets.  See
-// docs/benchmarks_similarity.md for the method and measured results.
+// JSON) with per-cell medians and a verdict on the performance targets; --plot writes the median
+// time vs N (one line per outlier ratio and configuration) as SVG.  See
+// docs/benchmarks_similarity.md for the method and measured results, docs/plots.md for the plot.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,6 +25,7 @@
 #include "tools/bench_report.h"
 #include "tools/commands.h"
 #include "tools/json_util.h"
+#include "tools/svg_plot.h"
 
 namespace certigeo::cli {
 
@@ -44,6 +46,10 @@ struct SimBenchArgs {
   std::string grid = "paper";
   double time_limit = 20.0;   // per solve, the sdp-only configuration
   int threads = 0;
+  std::string plot;           // SVG: median time vs N
+  std::vector<std::string> configs = {"default", "no-lmi", "sdp-only"};  // paper/sweep grids
+  std::vector<int> sweep_ns = {30, 50, 100};           // --grid sweep
+  std::vector<int> sweep_pcts = {15, 45, 75};          // --grid sweep
 };
 
 enum class Config { Default, NoLmi, SdpOnly };
@@ -193,6 +199,22 @@ std::vector<Cell> LargeGrid() {
   add(1000, 90, 100, 0, "N=1000, 90%");
   add(1000, 97, 30, 0, "N=1000, 97%");
   add(100, 50, 50, 25, "N=100 structured (50% true, 25% decoy, 25% random)");
+  return v;
+}
+
+/// --grid sweep: every N in --ns with every outlier percentage in --outlier-pcts.
+std::vector<Cell> SweepGrid(const SimBenchArgs& args) {
+  std::vector<Cell> v;
+  for (int n : args.sweep_ns)
+    for (int pct : args.sweep_pcts) {
+      Cell c;
+      c.grid = "sweep";
+      c.n = n;
+      c.outlier_pct = pct;
+      c.inliers = bench::PlantedInlierCount(n, pct / 100.0);
+      c.label = "N=" + std::to_string(n) + ", " + std::to_string(pct) + "%";
+      v.push_back(c);
+    }
   return v;
 }
 
@@ -395,12 +417,14 @@ std::string Markdown(const std::vector<CellResult>& rs, const std::vector<Target
      << "RANSAC: plain 3-point Umeyama, adaptive stopping at 99.99% confidence, cap "
      << kRansacMaxIterations << " samples, then local optimization; same scenes.\n\n";
   const Config order[] = {Config::Default, Config::NoLmi, Config::SdpOnly};
-  for (const std::string grid : {"paper", "large"}) {
+  for (const std::string grid : {"paper", "large", "sweep"}) {
     for (Config cfg : order) {
       bool any = false;
       for (const auto& r : rs) any = any || (r.cell.grid == grid && r.config == cfg);
       if (!any) continue;
-      md << "### " << (grid == "paper" ? "Paper grid (Table 2)" : "Large grid") << ": "
+      md << "### "
+         << (grid == "paper" ? "Paper grid (Table 2)" : grid == "large" ? "Large grid" : "Sweep grid")
+         << ": "
          << ConfigName(cfg) << "\n\n" << ConfigDescription(cfg);
       if (cfg == Config::SdpOnly) md << "; time limit " << FmtTime(args.time_limit) << " per solve";
       md << ".\n\n";
@@ -496,6 +520,44 @@ nlohmann::json Json(const std::vector<CellResult>& rs, const std::vector<Target>
   return j;
 }
 
+/// Median certigeo time vs N: one line per (configuration, outlier ratio), colour by outlier
+/// ratio, line style and marker by configuration; log time axis.  Cells with a decoy (the
+/// structured large-grid cell) get their own line.
+PlotSpec TimePlot(const std::vector<CellResult>& rs) {
+  PlotSpec spec;
+  spec.title = "certigeo bench similarity: median solve time vs N";
+  spec.x_label = "N (correspondences)";
+  spec.y_label = "median time (s), log scale";
+  spec.y_log = true;
+  std::vector<int> pcts;
+  std::vector<Config> configs;
+  for (const auto& r : rs) {
+    if (std::find(pcts.begin(), pcts.end(), r.cell.outlier_pct) == pcts.end())
+      pcts.push_back(r.cell.outlier_pct);
+    if (std::find(configs.begin(), configs.end(), r.config) == configs.end())
+      configs.push_back(r.config);
+  }
+  std::sort(pcts.begin(), pcts.end());
+  const char* const colours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                 "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22"};
+  const Marker markers[] = {Marker::Circle, Marker::Square, Marker::Triangle};
+  for (const auto& r : rs) {
+    std::string label = std::to_string(r.cell.outlier_pct) + "% outliers";
+    if (r.cell.decoy > 0) label += " (structured)";
+    if (configs.size() > 1) label = std::string(ConfigName(r.config)) + ", " + label;
+    PlotSeries& s = SeriesNamed(&spec, label);
+    const auto pi = static_cast<std::size_t>(
+        std::find(pcts.begin(), pcts.end(), r.cell.outlier_pct) - pcts.begin());
+    s.colour = colours[pi % 10];
+    s.marker = r.cell.decoy > 0 ? Marker::Diamond : markers[static_cast<int>(r.config) % 3];
+    s.dashed = r.config != Config::Default;
+    s.x.push_back(r.cell.n);
+    s.y.push_back(Summarize(r).time);
+  }
+  SortPointsByX(&spec);
+  return spec;
+}
+
 int Run(const SimBenchArgs& args) {
   if (args.trials < 1) {
     std::cerr << "certigeo bench similarity: --trials must be >= 1\n";
@@ -505,15 +567,42 @@ int Run(const SimBenchArgs& args) {
     std::cerr << "certigeo bench similarity: --time-limit must be > 0\n";
     return kExitBadInput;
   }
+  std::vector<Config> selected;
+  for (const std::string& name : args.configs) {
+    bool known = false;
+    for (Config c : {Config::Default, Config::NoLmi, Config::SdpOnly}) {
+      if (name == ConfigName(c)) {
+        if (std::find(selected.begin(), selected.end(), c) == selected.end()) selected.push_back(c);
+        known = true;
+      }
+    }
+    if (!known) {
+      std::cerr << "certigeo bench similarity: unknown configuration \"" << name
+                << "\" (default, no-lmi, sdp-only)\n";
+      return kExitBadInput;
+    }
+  }
+  for (int n : args.sweep_ns)
+    if (n < 3 || n > 5000) {
+      std::cerr << "certigeo bench similarity: --ns must be in 3..5000\n";
+      return kExitBadInput;
+    }
+  for (int pct : args.sweep_pcts)
+    if (pct < 0 || pct > 97) {
+      std::cerr << "certigeo bench similarity: --outlier-pcts must be in 0..97\n";
+      return kExitBadInput;
+    }
   std::vector<std::pair<Cell, std::vector<Config>>> plan;
   const bool paper = args.grid == "paper" || args.grid == "all";
   const bool large = args.grid == "large" || args.grid == "all";
   if (paper) {
-    for (const Cell& c : PaperGrid())
-      plan.push_back({c, {Config::Default, Config::NoLmi, Config::SdpOnly}});
+    for (const Cell& c : PaperGrid()) plan.push_back({c, selected});
   }
-  if (large) {
+  if (large && std::find(selected.begin(), selected.end(), Config::Default) != selected.end()) {
     for (const Cell& c : LargeGrid()) plan.push_back({c, {Config::Default}});
+  }
+  if (args.grid == "sweep") {
+    for (const Cell& c : SweepGrid(args)) plan.push_back({c, selected});
   }
 
   std::vector<CellResult> results;
@@ -558,6 +647,14 @@ int Run(const SimBenchArgs& args) {
     }
   }
 
+  if (!args.plot.empty()) {
+    std::string why;
+    if (!WriteLinePlotSvg(TimePlot(results), args.plot, &why)) {
+      std::cerr << "certigeo bench similarity: " << why << "\n";
+      return kExitBadInput;
+    }
+    std::cerr << "bench similarity: wrote " << args.plot << "\n";
+  }
   const std::vector<Target> targets = EvaluateTargets(results);
   const std::string md = Markdown(results, targets, args);
   const nlohmann::json j = args.json ? Json(results, targets, args) : nlohmann::json();
@@ -575,9 +672,23 @@ void RegisterBenchSimilarityCommand(CLI::App* bench, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--out", args->out, "also write the Markdown report to this file");
   cmd->add_flag("--json", args->json, "print JSON (per-trial data) instead of Markdown");
-  cmd->add_option("--grid", args->grid, "paper (Table 2 grid), large, or all")
-      ->check(CLI::IsMember({"paper", "large", "all"}))
+  cmd->add_option("--grid", args->grid,
+                  "paper (Table 2 grid), large, all, or sweep (--ns x --outlier-pcts)")
+      ->check(CLI::IsMember({"paper", "large", "all", "sweep"}))
       ->capture_default_str();
+  cmd->add_option("--configs", args->configs,
+                  "configurations for the paper and sweep grids: default, no-lmi, sdp-only "
+                  "(comma separated; the large grid runs default only)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--ns", args->sweep_ns, "--grid sweep: numbers of correspondences")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--outlier-pcts", args->sweep_pcts, "--grid sweep: outlier percentages")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--plot", args->plot,
+                  "write the median time vs N (one line per outlier ratio) as SVG to this file");
   cmd->add_option("--time-limit", args->time_limit,
                   "per-solve time limit (s) of the sdp-only configuration")
       ->capture_default_str();

@@ -6,10 +6,13 @@
 //   - timing: median time per solve, certigeo against CSDP on the same relaxation written as SDPA
 //     (BuildRelaxationSdp + WriteSdpa), for RT n=7, RT n=30, RTF n=7, RTF n=25.
 // Prints Markdown (or JSON), optionally writes it (--out) and an SVG plot of Fig. 3 (--plot).
+// --sweep runs only the tightness-vs-noise part, over chosen sigmas, view counts, outlier counts
+// and relaxations (T, TF, RT, RTF), and plots the fraction tight per relaxation (docs/plots.md).
 // See docs/benchmarks_triangulation.md for measured results.
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -47,6 +50,13 @@ struct Args {
   std::string out, plot;
   bool json = false, quick = false, skip_rtf25 = false;
   int threads = 1;
+  // --sweep: tightness vs noise only; every relaxation solves the same `trials` problems per
+  // (views, outliers, sigma) cell.
+  bool sweep = false;
+  std::vector<double> sweep_sigmas = {1, 10, 20, 40, 60, 80, 100};
+  std::vector<int> sweep_views = {3, 5, 7};
+  std::vector<int> sweep_outliers;  ///< empty: 0..n-2 for each n
+  std::vector<std::string> sweep_relaxations = {"rt", "rtf"};
 };
 
 /// Trials per cell for each part, from --trials (the paper's ratios: 750 RT vs 120 RTF per
@@ -130,8 +140,8 @@ Trial RunTrial(int n, int k, double sigma, std::uint64_t seed, bool rt, bool rtf
 
 /// Runs `count` independent trials on `threads` threads; results in trial order.
 template <class F>
-std::vector<Trial> RunParallel(int count, int threads, F make) {
-  std::vector<Trial> out(count);
+auto RunParallel(int count, int threads, F make) -> std::vector<decltype(make(0))> {
+  std::vector<decltype(make(0))> out(static_cast<std::size_t>(count));
   std::atomic<int> next{0};
   auto worker = [&]() {
     for (int i; (i = next.fetch_add(1)) < count;) out[i] = make(i);
@@ -338,31 +348,76 @@ double OverallPct(const std::vector<Cell>& cells, bool Trial::*run, bool Trial::
   return r ? 100.0 * f / r : NAN;
 }
 
-PlotSpec Fig3Plot(const std::vector<Cell>& cells, const std::vector<double>& sigmas) {
+// ---- Tightness plot (Fig. 3 style) ------------------------------------------------------------
+
+std::string Upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+/// Tight / run counts of one relaxation at one (n, sigma), summed over the outlier counts.
+struct TightCount {
+  std::string relaxation;  ///< "t", "tf", "rt", "rtf"
+  int n = 0;
+  double sigma = 0;
+  int runs = 0, tight = 0;
+};
+
+/// Fraction tight vs sigma: one line per (relaxation, n), colour by relaxation, marker by n;
+/// the label drops "n=" when only one view count was run.
+PlotSpec TightnessPlot(const std::vector<TightCount>& counts, const std::vector<std::string>& relaxations,
+                       const std::vector<int>& ns, const std::string& outliers_note) {
   PlotSpec spec;
-  spec.title = "Tight relaxations (Sec. 6.1 simulation), averaged over 0..n-2 outliers";
+  spec.title = "Tight (certified) relaxations vs noise, Sec. 6.1 simulation, " + outliers_note;
   spec.x_label = "noise sigma (px)";
-  spec.y_label = "% tight";
-  for (int n : {3, 5, 7}) {
-    for (int which = 0; which < 2; ++which) {
+  spec.y_label = "fraction tight (certified)";
+  spec.y_min = 0.0;
+  spec.y_max = 1.0;
+  const auto colour = [](const std::string& r) {
+    return r == "t" ? "#1f77b4" : r == "tf" ? "#ff7f0e" : r == "rt" ? "#d62728" : "#2ca02c";
+  };
+  const Marker markers[] = {Marker::Circle, Marker::Square, Marker::Triangle, Marker::Diamond};
+  for (const std::string& r : relaxations) {
+    for (std::size_t ni = 0; ni < ns.size(); ++ni) {
       PlotSeries series;
-      series.label = std::string(which ? "RTF" : "RT") + " n=" + std::to_string(n);
-      bool Trial::*run = which ? &Trial::rtf_run : &Trial::rt_run;
-      bool Trial::*flag = which ? &Trial::rtf_tight : &Trial::rt_tight;
-      for (double s : sigmas) {
-        int r = 0, f = 0;
-        for (const Cell& c : cells)
-          if (c.n == n && c.sigma == s) {
-            r += c.Runs(run);
-            f += c.Count(run, flag);
-          }
-        series.x.push_back(s);
-        series.y.push_back(r ? 100.0 * f / r : NAN);
+      series.label = Upper(r);
+      if (ns.size() > 1) {
+        series.label += " n=";
+        series.label += std::to_string(ns[ni]);
       }
-      spec.series.push_back(series);
+      series.colour = colour(r);
+      series.marker = markers[ni % 4];
+      series.dashed = ni % 2 == 1;
+      for (const TightCount& c : counts) {
+        if (c.relaxation != r || c.n != ns[ni]) continue;
+        series.x.push_back(c.sigma);
+        series.y.push_back(c.runs ? static_cast<double>(c.tight) / c.runs : NAN);
+      }
+      if (!series.x.empty()) spec.series.push_back(series);
     }
   }
+  SortPointsByX(&spec);
   return spec;
+}
+
+PlotSpec Fig3Plot(const std::vector<Cell>& cells, const std::vector<double>& sigmas) {
+  std::vector<TightCount> counts;
+  for (int which = 0; which < 2; ++which) {
+    bool Trial::*run = which ? &Trial::rtf_run : &Trial::rt_run;
+    bool Trial::*flag = which ? &Trial::rtf_tight : &Trial::rt_tight;
+    for (int n : {3, 5, 7}) {
+      for (double s : sigmas) {
+        TightCount tc{which ? "rtf" : "rt", n, s, 0, 0};
+        for (const Cell& c : cells)
+          if (c.n == n && c.sigma == s) {
+            tc.runs += c.Runs(run);
+            tc.tight += c.Count(run, flag);
+          }
+        counts.push_back(tc);
+      }
+    }
+  }
+  return TightnessPlot(counts, {"rt", "rtf"}, {3, 5, 7}, "0..n-2 outliers");
 }
 
 nlohmann::json CellJson(const Cell& c) {
@@ -375,11 +430,186 @@ nlohmann::json CellJson(const Cell& c) {
           {"rtf_median_time_s", Number(c.MedianOf(&Trial::rtf_run, &Trial::rtf_time))}};
 }
 
+// ---- --sweep: tightness vs noise only ---------------------------------------------------------
+
+/// One (relaxation, n, outliers, sigma) cell of the sweep.
+struct SweepCell {
+  std::string relaxation;
+  int n = 0, k = 0;
+  double sigma = 0;
+  int runs = 0, tight = 0;
+  double median_error = NAN, median_time = NAN;
+};
+
+struct SweepSolve {
+  bool tight = false;
+  double error = NAN, time = NAN;
+};
+
+std::uint64_t SweepSeed(int n, int k, double sigma, int trial) {
+  return 0x7157ull + 1000003ull * static_cast<std::uint64_t>(n) +
+         10007ull * static_cast<std::uint64_t>(k) +
+         101ull * static_cast<std::uint64_t>(std::llround(sigma * 1000.0)) +
+         7919ull * 1000ull * static_cast<std::uint64_t>(trial);
+}
+
+int RunSweep(const Args& args) {
+  const char* cmd = "certigeo bench triangulation --sweep";
+  std::vector<tri::Relaxation> relaxations;
+  for (const std::string& name : args.sweep_relaxations) {
+    tri::Relaxation r = tri::Relaxation::RT;
+    if (!tri::ParseRelaxation(name, &r) || r == tri::Relaxation::Auto) {
+      std::cerr << cmd << ": unknown relaxation \"" << name << "\" (t, tf, rt, rtf)\n";
+      return kExitBadInput;
+    }
+    relaxations.push_back(r);
+  }
+  if (relaxations.empty() || args.sweep_sigmas.empty() || args.sweep_views.empty()) {
+    std::cerr << cmd << ": --relaxations, --sigmas and --views must not be empty\n";
+    return kExitBadInput;
+  }
+  for (double s : args.sweep_sigmas)
+    if (!(s >= 0.0) || !std::isfinite(s)) {
+      std::cerr << cmd << ": --sigmas must be finite and >= 0\n";
+      return kExitBadInput;
+    }
+  for (int n : args.sweep_views)
+    if (n < 2 || n > 40) {
+      std::cerr << cmd << ": --views must be in 2..40\n";
+      return kExitBadInput;
+    }
+  for (int k : args.sweep_outliers)
+    if (k < 0) {
+      std::cerr << cmd << ": --outliers must be >= 0\n";
+      return kExitBadInput;
+    }
+  const auto start = Clock::now();
+  std::vector<SweepCell> cells;
+  for (int n : args.sweep_views) {
+    std::vector<int> ks;
+    if (args.sweep_outliers.empty()) {
+      for (int k = 0; k <= n - 2; ++k) ks.push_back(k);
+    } else {
+      for (int k : args.sweep_outliers)
+        if (k <= n - 2) ks.push_back(k);  // at least two inliers
+    }
+    for (int k : ks) {
+      for (double sigma : args.sweep_sigmas) {
+        // Every relaxation solves the same problems (same seeds).
+        const auto solves = RunParallel(args.trials, args.threads, [&](int i) {
+          tri::SyntheticTrack s = tri::MakeSyntheticTrack(n, k, sigma, SweepSeed(n, k, sigma, i));
+          std::vector<SweepSolve> out;
+          for (tri::Relaxation r : relaxations) {
+            s.problem.relaxation = r;
+            const tri::TriangulationResult res = tri::Triangulate(s.problem, tri::SolveOptions{});
+            out.push_back({res.certified, (res.point - s.truth).norm(), res.time_s});
+          }
+          return out;
+        });
+        for (std::size_t ri = 0; ri < relaxations.size(); ++ri) {
+          SweepCell c;
+          c.relaxation = tri::RelaxationName(relaxations[ri]);
+          c.n = n;
+          c.k = k;
+          c.sigma = sigma;
+          std::vector<double> errors, times;
+          for (const auto& trial : solves) {
+            ++c.runs;
+            c.tight += trial[ri].tight ? 1 : 0;
+            errors.push_back(trial[ri].error);
+            times.push_back(trial[ri].time);
+          }
+          c.median_error = Median(errors);
+          c.median_time = Median(times);
+          cells.push_back(c);
+        }
+      }
+    }
+    std::cerr << "bench triangulation --sweep: n = " << n << " done (" << Fmt("%.1f", Seconds(start))
+              << " s)\n";
+  }
+
+  // Sums over the outlier counts per (relaxation, n, sigma), in sweep order.
+  std::vector<TightCount> counts;
+  for (const std::string& name : args.sweep_relaxations)
+    for (int n : args.sweep_views)
+      for (double sigma : args.sweep_sigmas) {
+        TightCount tc{name, n, sigma, 0, 0};
+        for (const SweepCell& c : cells)
+          if (c.relaxation == name && c.n == n && c.sigma == sigma) {
+            tc.runs += c.runs;
+            tc.tight += c.tight;
+          }
+        if (tc.runs > 0) counts.push_back(tc);
+      }
+  std::string outliers_note = "0..n-2 outliers";
+  if (!args.sweep_outliers.empty()) {
+    outliers_note = "outliers";
+    for (std::size_t i = 0; i < args.sweep_outliers.size(); ++i) {
+      outliers_note += i ? "," : " ";
+      outliers_note += std::to_string(args.sweep_outliers[i]);
+    }
+  }
+
+  std::ostringstream md;
+  md << "# certigeo bench triangulation --sweep\n\n"
+     << "Tightness vs noise on the Sec. 6.1 simulation of Härenstam-Nielsen et al. (CVPR 2023), "
+     << outliers_note << "; " << args.trials << " problems per (views, outliers, σ), the same "
+        "problems for every relaxation. Tight = `certified`. Cells: % tight (runs), summed over "
+        "the outlier counts. T and TF are the non-robust relaxations (every view an inlier).\n\n"
+     << "| relaxation | n |";
+  for (double s : args.sweep_sigmas) md << " σ=" << Fmt("%g", s) << " |";
+  md << "\n|---|---|";
+  for (std::size_t i = 0; i < args.sweep_sigmas.size(); ++i) md << "---|";
+  md << "\n";
+  for (const std::string& name : args.sweep_relaxations)
+    for (int n : args.sweep_views) {
+      bool any = false;
+      std::ostringstream line;
+      line << "| " << Upper(name) << " | " << n << " |";
+      for (double sigma : args.sweep_sigmas) {
+        const TightCount* found = nullptr;
+        for (const TightCount& tc : counts)
+          if (tc.relaxation == name && tc.n == n && tc.sigma == sigma) found = &tc;
+        if (found) {
+          any = true;
+          line << " " << Fmt("%.0f%%", 100.0 * found->tight / found->runs) << " (" << found->runs
+               << ") |";
+        } else {
+          line << " - |";
+        }
+      }
+      if (any) md << line.str() << "\n";
+    }
+  md << "\nTotal " << Fmt("%.1f", Seconds(start)) << " s on " << args.threads << " thread(s).\n";
+
+  nlohmann::json json = {{"sweep", true}, {"trials", args.trials}, {"threads", args.threads},
+                         {"sigmas", args.sweep_sigmas}, {"views", args.sweep_views},
+                         {"relaxations", args.sweep_relaxations}};
+  json["cells"] = nlohmann::json::array();
+  for (const SweepCell& c : cells)
+    json["cells"].push_back({{"relaxation", c.relaxation}, {"n", c.n}, {"outliers", c.k},
+                             {"sigma", c.sigma}, {"runs", c.runs}, {"tight", c.tight},
+                             {"median_error", Number(c.median_error)},
+                             {"median_time_s", Number(c.median_time)}});
+  if (!args.plot.empty()) {
+    std::string why;
+    if (!WriteLinePlotSvg(TightnessPlot(counts, args.sweep_relaxations, args.sweep_views, outliers_note),
+                          args.plot, &why)) {
+      std::cerr << cmd << ": " << why << "\n";
+      return kExitBadInput;
+    }
+    std::cerr << cmd << ": wrote " << args.plot << "\n";
+  }
+  return EmitBenchReport(md.str(), json, args.json, args.out, cmd, kExitCertified);
+}
+
 int Run(const Args& args) {
   if (args.trials < 1 || args.threads < 1) {
     std::cerr << "certigeo bench triangulation: --trials and --threads must be >= 1\n";
     return kExitBadInput;
   }
+  if (args.sweep) return RunSweep(args);
   const Plan plan = MakePlan(args);
   const auto start = Clock::now();
   std::vector<Cell> small, big;
@@ -511,11 +741,27 @@ void RegisterBenchTriangulationCommand(CLI::App* bench, int* exit_code) {
                   "RT trials per Fig. 3 cell (RTF: trials/5, n >= 25: trials/4)")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "also write the Markdown report to this file");
-  cmd->add_option("--plot", args->plot, "write the Fig. 3 tightness plot (SVG) to this file");
+  cmd->add_option("--plot", args->plot,
+                  "write the Fig. 3 tightness plot (SVG): fraction tight vs sigma per relaxation");
   cmd->add_flag("--json", args->json, "print JSON instead of Markdown");
   cmd->add_flag("--quick", args->quick, "three noise levels, fewer timing runs");
   cmd->add_flag("--skip-rtf25", args->skip_rtf25, "leave out the (slow) RTF n=25 timing row");
   cmd->add_option("--threads", args->threads, "threads for the grid trials (timings run serially)")
+      ->capture_default_str();
+  cmd->add_flag("--sweep", args->sweep,
+                "tightness vs noise only (no MLESAC, Fig. 4 or timings): --sigmas x --views x "
+                "--outliers, --trials problems per cell, each solved by every --relaxations");
+  cmd->add_option("--sigmas", args->sweep_sigmas, "--sweep: noise levels (px), comma separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--views", args->sweep_views, "--sweep: view counts n, comma separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--outliers", args->sweep_outliers,
+                  "--sweep: outlier counts (those <= n-2 are run; default 0..n-2)")
+      ->delimiter(',');
+  cmd->add_option("--relaxations", args->sweep_relaxations, "--sweep: any of t, tf, rt, rtf")
+      ->delimiter(',')
       ->capture_default_str();
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }

@@ -111,7 +111,8 @@ int ConflictGraph::ConsensusBound(const std::vector<bnb::Fix>& state,
   return static_cast<int>(fixed_in.size()) + cliques;
 }
 
-std::vector<int> ConflictGraph::BoundWithEach(const std::vector<bnb::Fix>& state) const {
+std::vector<int> ConflictGraph::BoundWithEach(const std::vector<bnb::Fix>& state,
+                                             std::chrono::steady_clock::time_point deadline) const {
   std::vector<int> value(n_, -1);
   std::vector<bnb::Fix> s = state;
   const int base = ConsensusBound(state, nullptr);
@@ -119,6 +120,10 @@ std::vector<int> ConflictGraph::BoundWithEach(const std::vector<bnb::Fix>& state
     if (state[j] == bnb::Fix::One) continue;
     if (state[j] == bnb::Fix::Zero) {
       value[j] = base;
+      continue;
+    }
+    if (std::chrono::steady_clock::now() > deadline) {
+      value[j] = n_;  // valid (no match set exceeds n) and never fixes j
       continue;
     }
     s[j] = bnb::Fix::Zero;

@@ -9,6 +9,7 @@
 // Disjoint intervals mean a conflict.  (A ball containing X_i or X_j gives no information.)
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -33,8 +34,11 @@ class ConflictGraph {
   int ConsensusBound(const std::vector<bnb::Fix>& state, std::vector<int>* excluded) const;
 
   /// Per free match j: a bound on the consensus of solutions with j an inlier (the bound of
-  /// the state with j fixed Zero); fixed outliers get -1.
-  std::vector<int> BoundWithEach(const std::vector<bnb::Fix>& state) const;
+  /// the state with j fixed Zero); fixed outliers get -1.  Past `deadline` the remaining free
+  /// matches get the trivial bound n (O(n^3) in the worst case: ~0.2 s at n = 637).
+  std::vector<int> BoundWithEach(const std::vector<bnb::Fix>& state,
+                                 std::chrono::steady_clock::time_point deadline =
+                                     std::chrono::steady_clock::time_point::max()) const;
 
  private:
   int n_ = 0;

@@ -1,6 +1,7 @@
 #include "problems/absolute_pose/incumbent_search.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <random>
 
@@ -53,6 +54,7 @@ Candidate RansacPose(const AbsolutePoseData& data, const RansacOptions& options)
   std::uniform_int_distribution<int> pick(0, n - 1);
   int needed = options.max_iterations;
   for (int it = 0; it < std::min(needed, options.max_iterations); ++it) {
+    if (std::chrono::steady_clock::now() > options.deadline) break;
     int s[3] = {pick(rng), pick(rng), pick(rng)};
     if (s[0] == s[1] || s[0] == s[2] || s[1] == s[2]) continue;
     const Eigen::Vector3d X[3] = {data.points[s[0]], data.points[s[1]], data.points[s[2]]};

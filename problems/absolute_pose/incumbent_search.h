@@ -2,6 +2,7 @@
 // adaptive stopping and local optimization.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -20,6 +21,8 @@ struct RansacOptions {
   double confidence = 0.9999;
   std::uint64_t seed = 0;
   const CameraCenterBall* domain = nullptr;  ///< when set, poses outside it are not accepted
+  /// Sampling stops here with the best hypothesis so far (SolveAbsolutePose's time limit).
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
 };
 
 /// P3P RANSAC over all matches, then LocalOptimize on the best.

@@ -162,7 +162,8 @@ Decision DecideInliers(const AbsolutePoseData& data, const PoseGeometry& geo,
   queue.push({Eigen::Vector3d::Zero(), M_PI, -HUGE_VAL});
   while (!queue.empty()) {
     if (++stats->cubes > max_cubes) return Decision::Undecided;
-    if ((stats->cubes & 63) == 0 && std::chrono::steady_clock::now() > deadline) {
+    // Every cube: each costs an SOCP over idx, too much to check only every 64 at large sizes.
+    if (std::chrono::steady_clock::now() > deadline) {
       return Decision::Undecided;
     }
     const Cube cube = queue.top();

@@ -68,7 +68,7 @@ bnb::Evaluation<PoseModel> PoseModule::Evaluate(const bnb::Node& node) const {
     if (std::isfinite(node.cutoff)) {
       // A free match whose best consensus cannot beat the incumbent is an outlier in every
       // solution still needed.
-      value = graph_.BoundWithEach(state);
+      value = graph_.BoundWithEach(state, options_.deadline);
       for (int j = 0; j < n; ++j) {
         if (state[j] == bnb::Fix::Free && value[j] <= n - node.cutoff) {
           state[j] = bnb::Fix::One;
@@ -218,7 +218,7 @@ std::vector<bnb::Fixing> PoseModule::Preprocess(double cutoff) const {
   for (bool changed = options_.use_conflict_graph;
        changed && std::chrono::steady_clock::now() < options_.deadline;) {
     changed = false;
-    const std::vector<int> value = graph_.BoundWithEach(state);
+    const std::vector<int> value = graph_.BoundWithEach(state, options_.deadline);
     for (int j = 0; j < n; ++j) {
       if (state[j] == bnb::Fix::Free && value[j] <= n - cutoff) {
         fix_out(j);

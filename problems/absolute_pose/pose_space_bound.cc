@@ -235,15 +235,22 @@ PoseSpaceResult PoseSpaceBound(const AbsolutePoseData& data, const PoseGeometry&
   bool exhausted = false;
   while (!queue.empty()) {
     if (queue.top().bound <= best) break;
-    if (res.boxes >= max_boxes ||
-        ((res.boxes & 255) == 0 && std::chrono::steady_clock::now() > deadline)) {
+    // The clock is read before every box: one AnchorBound costs O(m^2 log m) (~30 ms at
+    // m = 637), so checking only every few hundred boxes overran time limits by many seconds.
+    if (res.boxes >= max_boxes || std::chrono::steady_clock::now() > deadline) {
       exhausted = true;
       break;
     }
-    const Box box = queue.top();
+    Box box = queue.top();
     queue.pop();
     const int box_m = static_cast<int>(box.cand.size());
     for (int k = 0; k < 8; ++k) {
+      if (k > 0 && box_m > 64 && std::chrono::steady_clock::now() > deadline) {
+        // Out of time within a box: put it back unsplit, so its bound still counts.
+        queue.push(std::move(box));
+        exhausted = true;
+        break;
+      }
       Box child;
       child.h = box.h / 2.0;
       child.c = box.c + child.h * Eigen::Vector3d((k & 1) ? 1.0 : -1.0, (k & 2) ? 1.0 : -1.0,
@@ -283,6 +290,7 @@ PoseSpaceResult PoseSpaceBound(const AbsolutePoseData& data, const PoseGeometry&
       }
       if (child.bound > best) queue.push(child);
     }
+    if (exhausted) break;
   }
   res.complete = !exhausted;
   res.upper_bound = exhausted && !queue.empty() ? std::max(best, queue.top().bound) : best;

@@ -1,5 +1,7 @@
 #include "problems/absolute_pose/refine.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -12,8 +14,16 @@
 namespace certigeo::absolute_pose {
 
 bool LmiLeastSquares(const AbsolutePoseData& data, const PoseGeometry& geo,
-                     const std::vector<int>& inliers, PoseModel* model) {
+                     const std::vector<int>& inliers, PoseModel* model,
+                     std::chrono::steady_clock::time_point deadline) {
   if (inliers.size() < 3) return false;
+  sdp::Settings settings;
+  if (deadline != std::chrono::steady_clock::time_point::max()) {
+    const double left =
+        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    if (left <= 0.0) return false;  // optional polish: never run it past the time limit
+    settings.time_limit_s = left;
+  }
   // y = (R (9), t (3), tau); min tau s.t. (tau, stacked A_i q_i / d_i) in SOC.
   const int k = static_cast<int>(inliers.size());
   const int tau = 12;
@@ -45,7 +55,7 @@ bool LmiLeastSquares(const AbsolutePoseData& data, const PoseGeometry& geo,
     }
   }
   p.Normalize();
-  const sdp::Solution sol = sdp::Solve(p);
+  const sdp::Solution sol = sdp::Solve(p, settings);
   if (!sdp::IsOptimal(sol.status) || sol.y.size() != 13 || !sol.y.allFinite()) return false;
   Eigen::Matrix3d R;
   for (int r = 0; r < 3; ++r) {
@@ -84,7 +94,8 @@ double SquaredErrors(unsigned, const double* x, double*, void* ptr) {
 
 }  // namespace
 
-void NloptRefine(const AbsolutePoseData& data, const std::vector<int>& inliers, PoseModel* model) {
+void NloptRefine(const AbsolutePoseData& data, const std::vector<int>& inliers, PoseModel* model,
+                 std::chrono::steady_clock::time_point deadline) {
   if (inliers.size() < 3) return;
   RefineContext ctx{&data, &inliers, *model};
   nlopt::opt opt(nlopt::LN_BOBYQA, 6);
@@ -94,6 +105,11 @@ void NloptRefine(const AbsolutePoseData& data, const std::vector<int>& inliers, 
   opt.set_xtol_rel(1e-12);
   opt.set_ftol_rel(1e-14);
   opt.set_maxeval(2000);
+  if (deadline != std::chrono::steady_clock::time_point::max()) {
+    const double left =
+        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    opt.set_maxtime(std::max(0.05, left));
+  }
   std::vector<double> x(6, 0.0);
   const double start = SquaredErrors(6, x.data(), nullptr, &ctx);
   double value = start;

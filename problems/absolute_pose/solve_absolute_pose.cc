@@ -63,6 +63,7 @@ SolveResult SolveAbsolutePose(const AbsolutePoseData& data, const SolveOptions& 
           : Clock::time_point::max();
   RansacOptions ro;
   ro.seed = options.seed;
+  ro.deadline = deadline;
   CameraCenterBall user_domain;
   if (data.camera_center_box) {
     user_domain = ChooseDomain(data, nullptr);
@@ -70,6 +71,18 @@ SolveResult SolveAbsolutePose(const AbsolutePoseData& data, const SolveOptions& 
   }
   const Candidate ransac = RansacPose(data, ro);
   res.ransac_inliers = static_cast<int>(ransac.inliers.size());
+  if (ransac.inliers.size() < 3 && Clock::now() > deadline) {
+    // Out of time before any usable hypothesis: nothing proven, nothing found.
+    res.status = "time_limit";
+    res.upper_bound = n;
+    res.model = ransac.model;
+    res.inliers = InlierSet(data, res.model);
+    res.num_inliers = static_cast<int>(res.inliers.size());
+    res.errors_px = ReprojectionErrors(data, res.model);
+    res.message = "the time limit expired during the initial RANSAC";
+    res.time_s = std::chrono::duration<double>(Clock::now() - start).count();
+    return res;
+  }
   if (ransac.inliers.size() < 3) {
     res.status = "invalid_input";
     res.message =
@@ -117,12 +130,13 @@ SolveResult SolveAbsolutePose(const AbsolutePoseData& data, const SolveOptions& 
   res.model = certified;
   if (options.refine && certified_in.size() >= 3) {
     PoseModel refined = certified;
-    if (LmiLeastSquares(data, module.geometry(), certified_in, &refined) &&
+    // Both polishes honour the deadline (the LMI solve alone took ~0.3 s at 545 inliers).
+    if (LmiLeastSquares(data, module.geometry(), certified_in, &refined, deadline) &&
         KeepsAll(data, res.domain, refined, certified_in)) {
       res.model = refined;
     }
     refined = res.model;
-    NloptRefine(data, certified_in, &refined);
+    NloptRefine(data, certified_in, &refined, deadline);
     if (KeepsAll(data, res.domain, refined, certified_in)) res.model = refined;
   }
   // Re-verify the final pose with the common criterion.

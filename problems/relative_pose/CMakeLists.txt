@@ -13,6 +13,6 @@ add_library(certigeo_relative_pose
 certigeo_library(certigeo_relative_pose)
 target_link_libraries(certigeo_relative_pose PUBLIC certigeo_sdp certigeo_problem_common certigeo_bnb Eigen3::Eigen
                       nlohmann_json::nlohmann_json
-                      PRIVATE NLopt::nlopt)
+                      PRIVATE NLopt::nlopt opengv)
 certigeo_warnings(certigeo_relative_pose)
 certigeo_register_problem_library(certigeo_relative_pose)

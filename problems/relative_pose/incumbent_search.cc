@@ -5,6 +5,8 @@
 #include <random>
 
 #include <Eigen/Dense>
+#include <opengv/relative_pose/CentralRelativeAdapter.hpp>
+#include <opengv/relative_pose/methods.hpp>
 
 #include "problems/relative_pose/geometry.h"
 #include "problems/relative_pose/rotation_search.h"
@@ -25,6 +27,26 @@ Eigen::Matrix3d Normalizer(const std::vector<Eigen::Vector2d>& p) {
   Eigen::Matrix3d T;
   T << s, 0, -s * mean.x(), 0, s, -s * mean.y(), 0, 0, 1;
   return T;
+}
+
+// Essential matrices of a minimal sample of five matches (Nister's solver, from OpenGV: the
+// minimal solver the RANSAC peers use, so our incumbent starts at least as well as they do),
+// in our convention f2' E f1 = 0 and projected onto the essential manifold.
+std::vector<Eigen::Matrix3d> FivePoint(const opengv::relative_pose::CentralRelativeAdapter& adapter,
+                                       const std::vector<int>& sample) {
+  std::vector<Eigen::Matrix3d> out;
+  opengv::essentials_t candidates;
+  try {
+    candidates = opengv::relative_pose::fivept_nister(adapter, sample);
+  } catch (const std::exception&) {
+    return out;  // a degenerate sample: no candidates
+  }
+  for (const Eigen::Matrix3d& Eo : candidates) {
+    // OpenGV's E satisfies f1' E f2 = 0 (t, R map viewpoint 2 into viewpoint 1).
+    const Eigen::Matrix3d E = ProjectToEssential(Eo.transpose());
+    if (E.allFinite()) out.push_back(E);
+  }
+  return out;
 }
 
 }  // namespace
@@ -70,38 +92,45 @@ RansacResult RansacEssential(const RelativePoseData& data, std::uint64_t seed,
   best.inliers = -1;
   std::vector<int> all(n);
   for (int i = 0; i < n; ++i) all[i] = i;
+  // OpenGV keeps references to these: they must outlive the adapter.
+  const opengv::bearingVectors_t b1(f1.begin(), f1.end()), b2(f2.begin(), f2.end());
+  const opengv::relative_pose::CentralRelativeAdapter adapter(b1, b2);
+  // Minimal samples of five (Nister); the 8-point solver refits on consensus sets.
+  const int sample_size = std::min(n, 5);
   int needed = max_iterations;
   for (int it = 0; it < std::min(needed, max_iterations); ++it) {
     if ((it & 15) == 15 && std::chrono::steady_clock::now() >= deadline) break;
     best.iterations = it + 1;
     std::vector<int> sample(all);
-    for (int k = 0; k < 8 && k < n; ++k) {
+    for (int k = 0; k < sample_size; ++k) {
       std::uniform_int_distribution<int> pick(k, n - 1);
       std::swap(sample[k], sample[pick(rng)]);
     }
-    sample.resize(std::min(n, 8));
-    Eigen::Matrix3d E;
-    if (!EightPoint(f1, f2, sample, &E)) continue;
-    std::vector<int> in = InlierSet(data, E);
-    // Local optimization: refit on the consensus set while it grows.
-    for (int lo = 0; lo < 4; ++lo) {
-      Eigen::Matrix3d E2;
-      if (!EightPoint(f1, f2, in, &E2)) break;
-      std::vector<int> in2 = InlierSet(data, E2);
-      if (in2.size() <= in.size()) break;
-      E = E2;
-      in.swap(in2);
-    }
-    if (static_cast<int>(in.size()) > best.inliers) {
-      best.inliers = static_cast<int>(in.size());
-      best.model.E = E;
-      const double w = static_cast<double>(in.size()) / n;
-      const double p_good = std::pow(w, 8);
-      if (p_good > 1 - 1e-12) {
-        needed = 1;
-      } else if (p_good > 0) {
-        const double k = std::ceil(std::log(1e-4) / std::log1p(-p_good));
-        needed = k < max_iterations ? static_cast<int>(k) : max_iterations;
+    sample.resize(sample_size);
+    std::vector<Eigen::Matrix3d> candidates;
+    if (sample_size == 5) candidates = FivePoint(adapter, sample);
+    for (Eigen::Matrix3d E : candidates) {
+      std::vector<int> in = InlierSet(data, E);
+      // Local optimization: refit on the consensus set while it grows.
+      for (int lo = 0; lo < 4; ++lo) {
+        Eigen::Matrix3d E2;
+        if (!EightPoint(f1, f2, in, &E2)) break;
+        std::vector<int> in2 = InlierSet(data, E2);
+        if (in2.size() <= in.size()) break;
+        E = E2;
+        in.swap(in2);
+      }
+      if (static_cast<int>(in.size()) > best.inliers) {
+        best.inliers = static_cast<int>(in.size());
+        best.model.E = E;
+        const double w = static_cast<double>(in.size()) / n;
+        const double p_good = std::pow(w, sample_size);
+        if (p_good > 1 - 1e-12) {
+          needed = 1;
+        } else if (p_good > 0) {
+          const double k = std::ceil(std::log(1e-4) / std::log1p(-p_good));
+          needed = k < max_iterations ? static_cast<int>(k) : max_iterations;
+        }
       }
     }
   }

@@ -5,6 +5,7 @@
 // Crash safety: each result line goes to the file in one write(2) on an O_APPEND descriptor, so
 // a SIGKILL leaves at most one torn last line, which the next run cuts off and solves again.
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -50,6 +51,9 @@ class LineAppender {
   LineAppender(const LineAppender&) = delete;
   LineAppender& operator=(const LineAppender&) = delete;
   bool ok() const { return fd_ >= 0; }
+  /// An exclusive advisory lock for the life of this process (released by the kernel on exit,
+  /// even on SIGKILL); false if another process holds it.
+  bool Lock() { return ::flock(fd_, LOCK_EX | LOCK_NB) == 0; }
 
   bool Append(std::string line) {
     line += '\n';
@@ -127,6 +131,17 @@ int Run(BatchArgs args) {
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) lines.push_back(std::move(line));
 
+  // Open and lock the output before reading it: a second batch on the same file would solve
+  // the same lines twice (duplicates), so it is refused instead.
+  LineAppender out(args.out);
+  if (!out.ok()) {
+    std::cerr << "certigeo batch: cannot open " << args.out << " for appending\n";
+    return kExitBadInput;
+  }
+  if (!out.Lock()) {
+    std::cerr << "certigeo batch: another batch is writing " << args.out << "\n";
+    return kExitBadInput;
+  }
   std::set<std::size_t> finished;
   std::map<std::size_t, int> earlier_exit_codes;
   if (!api::LoadFinished(args.out, &finished, &why, &earlier_exit_codes)) {
@@ -147,12 +162,6 @@ int Run(BatchArgs args) {
       todo.push_back(i);
     }
   }
-  LineAppender out(args.out);
-  if (!out.ok()) {
-    std::cerr << "certigeo batch: cannot open " << args.out << " for appending\n";
-    return kExitBadInput;
-  }
-
   // Parallelism is across problems: each solve runs single-threaded unless asked otherwise.
   api::SolveRequest request = args.request;
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());

@@ -21,6 +21,7 @@ could not be run (their Ray task failed for good; rerun to retry them).
 from __future__ import annotations
 
 import argparse
+import fcntl
 import os
 import sys
 import time
@@ -136,8 +137,35 @@ def _init_ray(args: argparse.Namespace):
     return ray, True
 
 
+def _lock_output(path: str):
+    """The exclusive flock `certigeo batch` also takes: two runs on one output file would
+    solve the same lines twice.  Returns the open handle (hold it for the run) or None."""
+    handle = open(path, "ab")
+    try:
+        fcntl.flock(handle.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        handle.close()
+        return None
+    return handle
+
+
 def run(argv: list[str] | None = None) -> int:
     args = _parse_args(argv)
+    try:
+        lock = _lock_output(args.out)
+    except OSError as e:
+        print(f"ray_batch: {e}", file=sys.stderr)
+        return 2
+    if lock is None:
+        print(f"ray_batch: another batch is writing {args.out}", file=sys.stderr)
+        return 2
+    try:
+        return _run_locked(args)
+    finally:
+        lock.close()
+
+
+def _run_locked(args) -> int:
     try:
         finished_list, exit_codes = _core.load_finished(args.out)
     except OSError as e:

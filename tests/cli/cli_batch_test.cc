@@ -254,3 +254,32 @@ TEST(CliBatch, BenchMeasuresBothConfigurations) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliBatch, RefusesAnOutputAnotherBatchIsWriting) {
+  const Batch b = WriteBatch("batch_lock.jsonl");
+  const std::string out = Fresh("batch_lock_out.jsonl");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl(CERTIGEO_BINARY, CERTIGEO_BINARY, "batch", b.input.c_str(), "--out", out.c_str(),
+          "--threads", "1", "--quiet", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Once the first run has written a line it holds the lock.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline && ReadLines(out).empty()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  int status = 0;
+  const bool first_still_running = waitpid(pid, &status, WNOHANG) == 0;
+  const CliOut second = RunCli("batch " + b.input + " --out " + out + " --quiet");
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(first_still_running) << "the first batch finished before the second started";
+  EXPECT_EQ(second.exit_code, 2) << second.out;
+  EXPECT_NE(second.out.find("another batch is writing"), std::string::npos) << second.out;
+  ByIndex(ReadLines(out));  // and the first run's file has no duplicate index
+}
+
+}  // namespace

@@ -239,3 +239,21 @@ def test_same_lines_as_certigeo_batch(local_ray, batch, tmp_path):
     subprocess.run([str(CLI), "batch", str(problems), "--out", str(cli_resumed), "-q",
                     "--solver-threads", "1"], capture_output=True, timeout=600)
     assert_complete(read_results(cli_resumed), ref)
+
+
+def test_refuses_an_output_file_another_batch_is_writing(tmp_path):
+    # `certigeo batch` and the Ray runner take the same exclusive flock on the output: two runs
+    # on one file would solve the same lines twice.
+    import fcntl
+    problems = tmp_path / "problems.jsonl"
+    problems.write_text(json.dumps(load(DATA / "similarity/synthetic_n50_o75.json")) + "\n")
+    out = tmp_path / "out.jsonl"
+    with open(out, "ab") as holder:
+        fcntl.flock(holder.fileno(), fcntl.LOCK_EX)
+        assert ray_batch.run([str(problems), "--out", str(out)]) == 2
+        if CLI.exists():
+            r = subprocess.run([str(CLI), "batch", str(problems), "--out", str(out), "-q"],
+                               capture_output=True, text=True)
+            assert r.returncode == 2
+            assert "another batch is writing" in r.stderr
+    assert out.read_text() == ""

@@ -144,8 +144,11 @@ void SmallEigWorkspace::Allocate(int order) {
     tri = Eigen::Tridiagonalization<Eigen::MatrixXd>(order);
     d = Eigen::VectorXd::Zero(order);
     e = Eigen::VectorXd::Zero(std::max(1, order));
-  } else {
-    eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(order);
+  } else if (order > 0) {
+    // Sizes the solver's workspace by one (cheap) solve.  Not `eig = SelfAdjointEigenSolver(
+    // order)`: that constructor leaves the status member uninitialized and the assignment
+    // reads it (undefined behaviour, reported by UBSan).
+    eig.compute(Eigen::MatrixXd::Zero(order, order), Eigen::EigenvaluesOnly);
   }
 }
 

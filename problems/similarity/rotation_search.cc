@@ -92,6 +92,7 @@ Decision DecideCommonInliers(const SimilarityData& data, const std::vector<int>&
   int cubes = 0;
   while (!queue.empty()) {
     if (++cubes > options.max_cubes) return Decision::Undecided;
+    if (std::chrono::steady_clock::now() >= options.deadline) return Decision::Undecided;
     const Cube cube = queue.top();
     queue.pop();
     const Eigen::Matrix3d R0 = Exp(cube.centre);

@@ -9,6 +9,7 @@
 // complete up to its cube budget; past it the answer is Undecided, never a guess.
 #pragma once
 
+#include <chrono>
 #include <vector>
 
 #include "problems/similarity/similarity_data.h"
@@ -19,6 +20,10 @@ enum class Decision { Feasible, Infeasible, Undecided };
 
 struct RotationSearchOptions {
   int max_cubes = 3000;
+  /// Past this instant the search stops with Undecided (each cube is an SOCP: a budget of 3000
+  /// is ~0.3 s in Release but many seconds under sanitizers or load, so the cap alone cannot
+  /// keep a time limit).
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
 };
 
 /// Decides the question above; on Feasible, *witness has every point of idx within epsilon

@@ -207,7 +207,9 @@ bnb::Evaluation<SimilarityModel> SimilarityModule::EvaluateLeaf(
   }
   // Exact decision by rotation search (complete up to its budget).
   ++sdp_solves_;
-  switch (DecideCommonInliers(data_, fixed_in, RotationSearchOptions(), &model)) {
+  RotationSearchOptions search;
+  search.deadline = options_.deadline;
+  switch (DecideCommonInliers(data_, fixed_in, search, &model)) {
     case Decision::Feasible:
       KeepBest(MakeIncumbent(model), &ev.incumbent);
       return ev;

@@ -48,7 +48,7 @@ using Clock = std::chrono::steady_clock;
 struct Args {
   int trials = 20;  ///< RT trials per Fig. 3 cell; RTF and n >= 25 use fewer (see Plan)
   std::string out, plot;
-  bool json = false, quick = false, skip_rtf25 = false;
+  bool json = false, quick = false, skip_rtf25 = false, timing_only = false;
   int threads = 1;
   // --sweep: tightness vs noise only; every relaxation solves the same `trials` problems per
   // (views, outliers, sigma) cell.
@@ -198,7 +198,7 @@ struct TimingRow {
   int n = 0, k = 0;
   double sigma = 20;
   double target_s = 0;
-  int runs = 0, certified = 0, m = 0, csdp_ok = 0;
+  int runs = 0, certified = 0, dual = 0, m = 0, csdp_ok = 0;
   double triangulate = NAN, full_sdp = NAN, solver = NAN, csdp = NAN, max_obj_diff = NAN;
   std::string note;
 };
@@ -231,6 +231,7 @@ void RunTiming(TimingRow* row, int trials, const std::string& csdp, const fs::pa
     const tri::TriangulationResult fast = tri::Triangulate(s.problem, options);
     tt.push_back(fast.time_s);
     row->certified += fast.certified ? 1 : 0;
+    row->dual += fast.dual_certificate ? 1 : 0;
     options.dual_certificate_first = false;  // always the full SDP solve
     tf.push_back(tri::Triangulate(s.problem, options).time_s);
 
@@ -613,6 +614,7 @@ int Run(const Args& args) {
   const Plan plan = MakePlan(args);
   const auto start = Clock::now();
   std::vector<Cell> small, big;
+  if (!args.timing_only) {
   for (int n : {3, 5, 7})
     for (int k = 0; k <= n - 2; ++k)
       for (std::size_t si = 0; si < plan.sigmas.size(); ++si)
@@ -623,6 +625,7 @@ int Run(const Args& args) {
       for (std::size_t si = 0; si < plan.big_sigmas.size(); ++si)
         big.push_back(RunCell(n, k, plan.big_sigmas[si], 50 + static_cast<int>(si),
                               plan.big_trials, 0, true, args.threads));
+  }
   const double grid_s = Seconds(start);
 
   std::vector<TimingRow> timing = {
@@ -655,6 +658,8 @@ int Run(const Args& args) {
   const double rt_all = OverallPct(small, &Trial::rt_run, &Trial::rt_tight, &rt_runs);
   const double rtf_all = OverallPct(small, &Trial::rtf_run, &Trial::rtf_tight, &rtf_runs);
   const double big_all = OverallPct(big, &Trial::rt_run, &Trial::rt_tight, &big_runs);
+  nlohmann::json table2 = nlohmann::json::array();
+  if (!args.timing_only) {
   md << "## Headline\n\n| measure | certigeo | paper |\n|---|---|---|\n"
      << "| RTF tight, all n = 3, 5, 7 runs | " << Fmt("%.2f%%", rtf_all) << " of " << rtf_runs
      << " | 99.92% |\n";
@@ -676,7 +681,6 @@ int Run(const Args& args) {
   md << "\n## Table 2: RT vs exhaustive MLESAC (every RT trial above)\n\n"
      << "| views | tight | relaxation better | same solution | MLESAC better | both = planted inliers | "
         "MLESAC below a tight bound |\n|---|---|---|---|---|---|---|\n";
-  nlohmann::json table2 = nlohmann::json::array();
   for (int n : {3, 5, 7, 25, 30}) {
     for (const Table2Row& r : Table2(n >= 25 ? big : small, n)) {
       md << "| " << n << " | " << (r.tight ? "yes" : "no") << " | " << r.better << " | " << r.same
@@ -689,23 +693,26 @@ int Run(const Args& args) {
   md << "\n(Paper, Table 2, RT rows for n = 3/5/7: tight 69/257/446 relaxation better, "
         "2331/4542/6744 same, 0 MLESAC better; the paper's n = 25/30 rows use RTF, these use RT.)\n";
 
+  }
   md << "\n## Timing: median per solve (σ = 20 px)\n\n"
      << "`Triangulate` = the full method (dual-certificate fast path first); `full SDP` = Triangulate "
         "with `dual_certificate_first = false`; `sdp::Solve` = certigeo's solver alone on "
         "`BuildRelaxationSdp`; `csdp` = the CSDP binary on the same SDP as SDPA (wall clock, process "
-        "included). Ratio = sdp::Solve / csdp.\n\n"
+        "included). Ratio = sdp::Solve / csdp. Certified (k): k of them by the dual certificate "
+        "alone, without an SDP solve.\n\n"
      << "| case | outliers | runs | certified | m | Triangulate | full SDP | sdp::Solve | csdp | ratio | "
         "max rel. obj. diff | target | met |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   nlohmann::json timing_json = nlohmann::json::array();
   for (const TimingRow& r : timing) {
     const bool met = std::isfinite(r.triangulate) && r.triangulate < r.target_s;
-    md << "| " << r.label << " | " << r.k << " | " << r.runs << " | " << r.certified << " | " << r.m
+    md << "| " << r.label << " | " << r.k << " | " << r.runs << " | " << r.certified << " ("
+       << r.dual << ") | " << r.m
        << " | " << FmtTime(r.triangulate) << " | " << FmtTime(r.full_sdp) << " | " << FmtTime(r.solver)
        << " | " << (r.note.empty() ? FmtTime(r.csdp) : r.note) << " | " << Fmt("%.2f", r.solver / r.csdp)
        << " | " << Fmt("%.1e", r.max_obj_diff) << " | < " << FmtTime(r.target_s) << " | "
        << (r.runs == 0 ? "not run" : met ? "yes" : "**no**") << " |\n";
     timing_json.push_back({{"case", r.label}, {"outliers", r.k}, {"sigma", r.sigma}, {"runs", r.runs},
-                           {"certified", r.certified}, {"m", r.m},
+                           {"certified", r.certified}, {"dual_certificate", r.dual}, {"m", r.m},
                            {"triangulate_s", Number(r.triangulate)}, {"full_sdp_s", Number(r.full_sdp)},
                            {"sdp_solve_s", Number(r.solver)}, {"csdp_s", Number(r.csdp)},
                            {"csdp_ok", r.csdp_ok}, {"max_rel_obj_diff", Number(r.max_obj_diff)},
@@ -746,6 +753,8 @@ void RegisterBenchTriangulationCommand(CLI::App* bench, int* exit_code) {
   cmd->add_flag("--json", args->json, "print JSON instead of Markdown");
   cmd->add_flag("--quick", args->quick, "three noise levels, fewer timing runs");
   cmd->add_flag("--skip-rtf25", args->skip_rtf25, "leave out the (slow) RTF n=25 timing row");
+  cmd->add_flag("--timing-only", args->timing_only,
+                "only the timing table (no Fig. 3, Fig. 4, Table 2 grid)");
   cmd->add_option("--threads", args->threads, "threads for the grid trials (timings run serially)")
       ->capture_default_str();
   cmd->add_flag("--sweep", args->sweep,

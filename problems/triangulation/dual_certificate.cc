@@ -1,9 +1,12 @@
 #include "problems/triangulation/dual_certificate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 
 namespace certigeo::triangulation::internal {
 
@@ -43,6 +46,96 @@ int IneqIndex(const sdp::SparseBlockMatrix& A) {
   return -1;
 }
 
+// The multipliers are not unique: the solutions of Z_0(y) w = 0 form an affine set y_p + ker G.
+// Alternating projections between that set (as matrices Z_0(y), Frobenius metric) and the PSD
+// matrices with w in their kernel look for a PSD slack, i.e. a bound equal to the candidate's
+// cost.  The Frobenius projection onto the affine set only needs the Gram matrix
+// Q_ij = <A_i, A_j> of the constraint matrices, which is sparse (the relaxations' constraints
+// touch few common entries), and the d x d system G Q^-1 G'; both are factored once, so an
+// iteration costs one d x d eigendecomposition plus sparse solves.
+MultiplierBound ProjectToPsdMultipliers(const sdp::ConicProblem& p, const Eigen::VectorXd& w,
+                                        const std::vector<int>& cols, const Eigen::MatrixXd& G,
+                                        const Eigen::MatrixXd& C, const Eigen::VectorXd& y_start,
+                                        double trace_bound, int max_iters, double target_bound) {
+  const int d = p.cones[0].dim;
+  const int used = static_cast<int>(cols.size());
+  MultiplierBound none;
+  if (used == 0) return none;
+  // Constraint matrices as columns of a (d*d) x used sparse matrix over the upper triangle,
+  // off-diagonal entries scaled by sqrt(2) so that column dot products are <A_i, A_j>.
+  std::vector<Eigen::Triplet<double>> trip;
+  for (int k = 0; k < used; ++k) {
+    for (const auto& part : p.A[cols[k]].parts) {
+      if (part.block != 0) continue;
+      for (const auto& e : part.entries) {
+        const int r = std::min(e.row, e.col), c = std::max(e.row, e.col);
+        trip.emplace_back(r + c * d, k, (r == c ? 1.0 : std::sqrt(2.0)) * e.value);
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> A(static_cast<Eigen::Index>(d) * d, used);
+  A.setFromTriplets(trip.begin(), trip.end());
+  Eigen::SparseMatrix<double> Q = (A.transpose() * A).pruned();
+  double qmax = 0.0;
+  for (int k = 0; k < used; ++k) qmax = std::max(qmax, Q.coeff(k, k));
+  if (!(qmax > 0.0)) return none;
+  for (int k = 0; k < used; ++k) Q.coeffRef(k, k) += 1e-12 * qmax;  // dependent constraints
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> qfac(Q);
+  if (qfac.info() != Eigen::Success) return none;
+  const Eigen::MatrixXd QiGt = qfac.solve(Eigen::MatrixXd(G.transpose()));
+  const Eigen::MatrixXd K = G * QiGt;
+  const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> kfac(K);
+  const Eigen::VectorXd g = -(C * w);  // G y = g  <=>  Z_0(y) w = 0
+  auto to_svec = [&](const Eigen::MatrixXd& S) {
+    Eigen::VectorXd v(static_cast<Eigen::Index>(d) * d);
+    v.setZero();
+    for (int c = 0; c < d; ++c) {
+      for (int r = 0; r <= c; ++r) v(r + c * d) = (r == c ? 1.0 : std::sqrt(2.0)) * S(r, c);
+    }
+    return v;
+  };
+  // Basis of the orthogonal complement of w: the PSD face is {V S V' : S >= 0}.
+  const Eigen::VectorXd wn = w.normalized();
+  Eigen::HouseholderQR<Eigen::MatrixXd> hqr(wn);
+  const Eigen::MatrixXd V = (hqr.householderQ() * Eigen::MatrixXd::Identity(d, d)).rightCols(d - 1);
+  // Onto the affine set: min |C + A(y) - P|_F^2 subject to G y = g, for b = A'(P - C).
+  auto project_affine = [&](const Eigen::VectorXd& b) -> Eigen::VectorXd {
+    const Eigen::VectorXd Qib = qfac.solve(b);
+    const Eigen::VectorXd mult = kfac.solve(G * Qib - g);
+    return Qib - QiGt * mult;
+  };
+  // Start: the solution closest to the given multipliers in the matrix metric.
+  Eigen::VectorXd ysub = project_affine(A.transpose() * (A * y_start));
+  Eigen::MatrixXd Z(d, d);
+  MultiplierBound best;
+  for (int it = 0; it < max_iters; ++it) {
+    Z = C;
+    for (int k = 0; k < used; ++k) {
+      if (ysub(k) != 0.0) AddBlock0(p.A[cols[k]], ysub(k), &Z);
+    }
+    const Eigen::MatrixXd S = V.transpose() * Z * V;
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S);
+    if (eig.info() != Eigen::Success) break;
+    Eigen::VectorXd lam = eig.eigenvalues();
+    if (it == 0 || it % 5 == 4 || lam(0) >= 0.0) {
+      Eigen::VectorXd y = Eigen::VectorXd::Zero(p.num_vars());
+      for (int k = 0; k < used; ++k) y(cols[k]) = ysub(k);
+      const MultiplierBound mb = BoundFromMultipliers(p, y, trace_bound, &w);
+      if (mb.valid && (!best.valid || mb.bound > best.bound)) best = mb;
+      if (best.valid && (best.min_eig >= 0.0 || best.bound >= target_bound)) break;
+    }
+    // Onto the face, a little inside the cone so that the iterates can end strictly feasible.
+    // (0.05 of the spectral radius: 0.01 needs ~3x the iterations, 0.2 overshoots and stalls.)
+    const double push = 0.05 * std::max(lam.cwiseAbs().maxCoeff(), 1e-12);
+    for (int i = 0; i < lam.size(); ++i) lam(i) = std::max(lam(i), push);
+    const Eigen::MatrixXd U = V * eig.eigenvectors();
+    const Eigen::MatrixXd P = U * lam.asDiagonal() * U.transpose();
+    ysub = project_affine(A.transpose() * to_svec(P - C));
+    if (!ysub.allFinite()) break;
+  }
+  return best;
+}
+
 }  // namespace
 
 MultiplierBound BoundFromMultipliers(const sdp::ConicProblem& p, const Eigen::VectorXd& y_in,
@@ -75,7 +168,7 @@ MultiplierBound BoundFromMultipliers(const sdp::ConicProblem& p, const Eigen::Ve
 
 MultiplierBound CertifyCandidate(const sdp::ConicProblem& p, const Eigen::VectorXd& w,
                                  const Eigen::VectorXd* y0, double trace_bound,
-                                 int max_projection_iters) {
+                                 int max_projection_iters, double target_bound) {
   const int d = p.cones[0].dim;
   const int m = p.num_vars();
   // Inequality slacks at w: <B_j, ww'> - r_j, computed as w'A_i w restricted to block 0.
@@ -101,73 +194,17 @@ MultiplierBound CertifyCandidate(const sdp::ConicProblem& p, const Eigen::Vector
   if (y0 != nullptr) {
     for (int k = 0; k < used; ++k) ysub(k) = (*y0)(cols[k]);
   }
+  if (max_projection_iters > 0) {
+    return ProjectToPsdMultipliers(p, w, cols, G, C, ysub, trace_bound, max_projection_iters,
+                                   target_bound);
+  }
   // Z_0(y) w = C w + G y = 0: least-norm correction of y0.
   const Eigen::VectorXd rhs = -(C * w) - G * ysub;
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(G);
   cod.setThreshold(1e-12);
   ysub += cod.solve(rhs);
   for (int k = 0; k < used; ++k) y(cols[k]) = ysub(k);
-  MultiplierBound best = BoundFromMultipliers(p, y, trace_bound, &w);
-  if (best.min_eig >= 0.0 || max_projection_iters <= 0) return best;
-
-  // The multipliers are not unique: search the affine set {y : Z_0(y) w = 0} for a PSD slack
-  // by alternating projections (PSD cone <-> affine set), y = y_p + N t.
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(G, Eigen::ComputeFullV);
-  const int rank = static_cast<int>(svd.rank());
-  const int nfree = used - rank;
-  const long svec = static_cast<long>(d) * (d + 1) / 2;
-  if (nfree <= 0 || svec * nfree > 1000000L) return best;
-  const Eigen::MatrixXd N = svd.matrixV().rightCols(nfree);
-  auto to_svec = [d](const Eigen::MatrixXd& S, Eigen::Ref<Eigen::VectorXd> v) {
-    long k = 0;
-    for (int c = 0; c < d; ++c) {
-      for (int r = 0; r <= c; ++r) v(k++) = (r == c ? 1.0 : std::sqrt(2.0)) * S(r, c);
-    }
-  };
-  Eigen::MatrixXd Amat(svec, used);
-  Eigen::MatrixXd tmp(d, d);
-  for (int k = 0; k < used; ++k) {
-    tmp.setZero();
-    AddBlock0(p.A[cols[k]], 1.0, &tmp);
-    to_svec(tmp, Amat.col(k));
-  }
-  Eigen::VectorXd c0(svec);
-  to_svec(C, c0);
-  const Eigen::MatrixXd B = Amat * N;
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(B);
-  const Eigen::VectorXd base = c0 + Amat * ysub;
-  Eigen::VectorXd t = Eigen::VectorXd::Zero(nfree);
-  Eigen::VectorXd target(svec);
-  const Eigen::VectorXd wn = w.normalized();
-  Eigen::MatrixXd S(d, d);
-  for (int it = 0; it < max_projection_iters; ++it) {
-    const Eigen::VectorXd zv = base + B * t;
-    long k = 0;
-    for (int c = 0; c < d; ++c) {
-      for (int r = 0; r <= c; ++r, ++k) {
-        const double v = r == c ? zv(k) : zv(k) / std::sqrt(2.0);
-        S(r, c) = S(c, r) = v;
-      }
-    }
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S);
-    Eigen::VectorXd lam = eig.eigenvalues();
-    if (lam(0) >= 0.0 || (lam.size() > 1 && lam(1) > 0.0 && std::abs(lam(0)) < 1e-13 * lam(lam.size() - 1))) {
-      break;
-    }
-    // Project onto the PSD matrices with w in the kernel, a little inside the cone.
-    const double push = 0.05 * std::max(lam.cwiseAbs().maxCoeff(), 1e-12);
-    for (int i = 0; i < lam.size(); ++i) lam(i) = std::max(lam(i), push);
-    Eigen::MatrixXd P = eig.eigenvectors() * lam.asDiagonal() * eig.eigenvectors().transpose();
-    const Eigen::VectorXd Pw = P * wn;
-    P -= Pw * wn.transpose() + wn * Pw.transpose() - (wn.dot(Pw)) * wn * wn.transpose();
-    to_svec(P, target);
-    t = qr.solve(target - base);
-  }
-  Eigen::VectorXd y2 = Eigen::VectorXd::Zero(m);
-  const Eigen::VectorXd ysub2 = ysub + N * t;
-  for (int k = 0; k < used; ++k) y2(cols[k]) = ysub2(k);
-  const MultiplierBound alt = BoundFromMultipliers(p, y2, trace_bound, &w);
-  return alt.valid && alt.bound > best.bound ? alt : best;
+  return BoundFromMultipliers(p, y, trace_bound, &w);
 }
 
 }  // namespace certigeo::triangulation::internal

@@ -12,6 +12,7 @@
 // bound equal to w'Cw: the candidate is optimal for the relaxation.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -32,13 +33,17 @@ struct MultiplierBound {
 MultiplierBound BoundFromMultipliers(const sdp::ConicProblem& p, const Eigen::VectorXd& y,
                                      double trace_bound, const Eigen::VectorXd* w);
 
-/// Solves the stationarity condition Z_0(y) w = 0 for y by the least-norm correction of y0
-/// (zero when null), with inactive inequality multipliers fixed at 0.  The solutions form an
-/// affine set; when the least-norm one's slack is not PSD, up to `max_projection_iters`
-/// alternating projections (PSD cone with w in the kernel <-> that affine set) look for one
-/// that is (skipped for large sets).  Returns the best valid bound found.
+/// Multipliers for the candidate w from the stationarity condition Z_0(y) w = 0, with inactive
+/// inequality multipliers fixed at 0.  Its solutions form an affine set.  With
+/// `max_projection_iters` = 0: the least-norm correction of y0 (zero when null).  Otherwise the
+/// solution closest to y0 in the matrix metric, then up to that many alternating projections
+/// (PSD matrices with w in the kernel <-> the affine set, Frobenius metric through the sparse
+/// Gram matrix of the constraints) looking for a PSD slack, stopping once the bound reaches
+/// `target_bound`.  Returns the best valid bound found; its validity never depends on the
+/// search (BoundFromMultipliers re-derives it from y and the data).
 MultiplierBound CertifyCandidate(const sdp::ConicProblem& p, const Eigen::VectorXd& w,
                                  const Eigen::VectorXd* y0, double trace_bound,
-                                 int max_projection_iters = 0);
+                                 int max_projection_iters = 0,
+                                 double target_bound = std::numeric_limits<double>::infinity());
 
 }  // namespace certigeo::triangulation::internal

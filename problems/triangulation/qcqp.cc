@@ -72,32 +72,70 @@ namespace {
 
 using SpMat = Eigen::SparseMatrix<double>;
 
-// V' A V as upper-triangle triplets into block 0 of `out`; entries below 1e-14 relative dropped
-// (they are round-off of exact cancellations in the reduced constraints).
-void ReduceInto(const SymSparse& A, int dim, const SpMat* V, sdp::SparseBlockMatrix* out) {
-  if (V == nullptr) {
-    for (const auto& e : A.entries) out->Add(0, e.row, e.col, e.value);
-    return;
+// V' A V as upper-triangle entries into block 0 of `out`; entries below 1e-14 relative dropped
+// (they are round-off of exact cancellations in the reduced constraints).  Thousands of
+// constraints are reduced per solve, each with a handful of entries, and every row of V has at
+// most 7 nonzeros: accumulating the row outer products in a dense scratch is far cheaper than a
+// sparse matrix product (with its allocations) per constraint.
+class Reducer {
+ public:
+  explicit Reducer(const SpMat* V) : V_(V) {
+    if (V == nullptr) return;
+    rows_ = Eigen::SparseMatrix<double, Eigen::RowMajor>(*V);
+    rows_.makeCompressed();
+    const Eigen::Index r = V->cols();
+    acc_ = Eigen::MatrixXd::Zero(r, r);
+    mark_.assign(static_cast<size_t>(r * r), 0);
   }
-  std::vector<Eigen::Triplet<double>> t;
-  t.reserve(2 * A.entries.size());
-  double amax = 0.0;
-  for (const auto& e : A.entries) {
-    t.emplace_back(e.row, e.col, e.value);
-    if (e.row != e.col) t.emplace_back(e.col, e.row, e.value);
-    amax = std::max(amax, std::abs(e.value));
-  }
-  SpMat S(dim, dim);
-  S.setFromTriplets(t.begin(), t.end());
-  const SpMat R = SpMat(V->transpose() * S * (*V));
-  for (int k = 0; k < R.outerSize(); ++k) {
-    for (SpMat::InnerIterator it(R, k); it; ++it) {
-      if (it.row() <= it.col() && std::abs(it.value()) > 1e-14 * amax) {
-        out->Add(0, static_cast<int>(it.row()), static_cast<int>(it.col()), it.value());
+
+  void Into(const SymSparse& A, sdp::SparseBlockMatrix* out) {
+    if (V_ == nullptr) {
+      for (const auto& e : A.entries) out->Add(0, e.row, e.col, e.value);
+      return;
+    }
+    double amax = 0.0;
+    for (const auto& e : A.entries) {
+      amax = std::max(amax, std::abs(e.value));
+      for (RowIt ia(rows_, e.row); ia; ++ia) {
+        for (RowIt ib(rows_, e.col); ib; ++ib) {
+          const double v = e.value * ia.value() * ib.value();
+          Add(static_cast<int>(ia.col()), static_cast<int>(ib.col()), v);
+          if (e.row != e.col) Add(static_cast<int>(ib.col()), static_cast<int>(ia.col()), v);
+        }
       }
     }
+    const Eigen::Index r = acc_.rows();
+    std::sort(touched_.begin(), touched_.end());
+    for (const Eigen::Index k : touched_) {
+      const int row = static_cast<int>(k % r), col = static_cast<int>(k / r);
+      const double v = acc_(row, col);
+      if (std::abs(v) > 1e-14 * amax) out->Add(0, row, col, v);
+      acc_(row, col) = 0.0;
+      mark_[static_cast<size_t>(k)] = 0;
+    }
+    touched_.clear();
   }
-}
+
+ private:
+  using RowIt = Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator;
+
+  // Full-matrix contribution at (i, j), kept in the upper triangle.
+  void Add(int i, int j, double v) {
+    if (i > j) return;  // its mirror (j, i) carries the same value into (i, j) of the upper part
+    const Eigen::Index k = i + j * acc_.rows();
+    if (!mark_[static_cast<size_t>(k)]) {
+      mark_[static_cast<size_t>(k)] = 1;
+      touched_.push_back(k);
+    }
+    acc_(i, j) += v;
+  }
+
+  const SpMat* V_;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> rows_;
+  Eigen::MatrixXd acc_;
+  std::vector<char> mark_;
+  std::vector<Eigen::Index> touched_;
+};
 
 // Indices of a maximal linearly independent subset of the constraints (sparse rank-revealing
 // QR of the svec'd constraint matrices): the reduction and BSym leave dependent rows, and a
@@ -151,18 +189,19 @@ std::vector<int> IndependentRows(const std::vector<sdp::SparseBlockMatrix>& A, i
 
 }  // namespace
 
-sdp::ConicProblem ToConic(const Qcqp& q) {
+sdp::ConicProblem ToConic(const Qcqp& q, bool drop_dependent_rows) {
   const SpMat* V = q.V.cols() > 0 ? &q.V : nullptr;
   std::vector<sdp::Cone> cones = {{sdp::ConeKind::PSD, q.reduced_dim()}};
   const int ng = static_cast<int>(q.geq.size());
   if (ng > 0) cones.push_back({sdp::ConeKind::Nonnegative, ng});
+  Reducer reduce(V);
   sdp::SparseBlockMatrix C;
-  ReduceInto(q.cost, q.dim, V, &C);
+  reduce.Into(q.cost, &C);
   std::vector<sdp::SparseBlockMatrix> A;
   std::vector<double> b;
   for (size_t k = 0; k < q.eq.size(); ++k) {
     sdp::SparseBlockMatrix Ak;
-    ReduceInto(q.eq[k], q.dim, V, &Ak);
+    reduce.Into(q.eq[k], &Ak);
     Ak.Normalize();
     if (Ak.NumEntries() == 0) continue;  // implied by the reduction
     A.push_back(std::move(Ak));
@@ -170,12 +209,12 @@ sdp::ConicProblem ToConic(const Qcqp& q) {
   }
   for (int j = 0; j < ng; ++j) {
     sdp::SparseBlockMatrix Bj;
-    ReduceInto(q.geq[j], q.dim, V, &Bj);
+    reduce.Into(q.geq[j], &Bj);
     Bj.Add(1, j, j, -1.0);  // <B_j, W> - s_j = r_j, s_j >= 0
     A.push_back(std::move(Bj));
     b.push_back(q.geq_rhs[j]);
   }
-  if (V != nullptr) {  // only the reduced fractional relaxations have dependent rows
+  if (V != nullptr && drop_dependent_rows) {  // only the reduced fractional ones have them
     const std::vector<int> keep = IndependentRows(A, q.reduced_dim());
     std::vector<sdp::SparseBlockMatrix> A2;
     std::vector<double> b2;

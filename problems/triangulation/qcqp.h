@@ -51,8 +51,10 @@ struct Qcqp {
 
 /// The relaxation as a ConicProblem: standard form (block 0: W or Z, PSD; block 1: slacks of
 /// the inequalities, Nonnegative) via sdp::FromStandardForm, so the conic optimum is
-/// -(relaxation optimum).  Constraints that vanish under the reduction are dropped.
-sdp::ConicProblem ToConic(const Qcqp& q);
+/// -(relaxation optimum).  Constraints that vanish under the reduction are dropped, and (with
+/// `drop_dependent_rows`, which the interior-point solver needs) so are the linearly dependent
+/// rows the reduction leaves in TF/RTF (a sparse rank-revealing QR, ~0.6 s at RTF n = 7).
+sdp::ConicProblem ToConic(const Qcqp& q, bool drop_dependent_rows = true);
 
 /// Z = V W V' from block 0 of a conic X (identity without reduction).
 Eigen::MatrixXd LiftedMatrix(const Qcqp& q, const Eigen::MatrixXd& W);

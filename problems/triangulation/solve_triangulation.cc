@@ -124,7 +124,6 @@ Attempt SolveOne(const TriangulationProblem& problem, const ScaledScene& s, Rela
   Attempt a;
   const bool robust = internal::IsRobust(r);
   const internal::Qcqp q = internal::BuildQcqp(s, r, false);
-  const sdp::ConicProblem conic = internal::ToConic(q);
   const double cap = robust ? OneInlierCost(problem) : std::numeric_limits<double>::infinity();
   const Eigen::MatrixXd Vd = q.V.cols() > 0 ? Eigen::MatrixXd(q.V) : Eigen::MatrixXd();
   auto reduce = [&](const Eigen::VectorXd& z) -> Eigen::VectorXd {
@@ -143,8 +142,15 @@ Attempt SolveOne(const TriangulationProblem& problem, const ScaledScene& s, Rela
     Eigen::VectorXd w;
     double U = 0.0;
     lift_cost(a.X, &w, &U);
-    const internal::MultiplierBound mb =
-        internal::CertifyCandidate(conic, w, nullptr, TraceBound(s, U), 25);
+    // The multiplier bound is valid for any y, dependent constraint rows included, so the fast
+    // path skips their (for TF/RTF costly, sparse-QR) removal that only the interior-point
+    // solver needs.
+    const sdp::ConicProblem conic = internal::ToConic(q, /*drop_dependent_rows=*/false);
+    // Stop the multiplier search once the bound certifies (half the tolerance, for margin).
+    const double target =
+        (a.cost - 0.5 * options.cost_rel_tol * std::max(a.cost, 1.0)) / s.px2_per_unit;
+    const internal::MultiplierBound mb = internal::CertifyCandidate(
+        conic, w, nullptr, TraceBound(s, U), options.multiplier_search_iters, target);
     if (mb.valid) a.bound = std::min(mb.bound * s.px2_per_unit, cap);
     if (CostMatchesBound(a.cost, a.bound, options)) {
       a.certified = a.dual_certificate = true;
@@ -158,6 +164,7 @@ Attempt SolveOne(const TriangulationProblem& problem, const ScaledScene& s, Rela
   if (options.time_limit_s > 0) {
     settings.time_limit_s = std::max(1e-3, options.time_limit_s - Seconds(t0));
   }
+  const sdp::ConicProblem conic = internal::ToConic(q);
   const sdp::Solution sol = sdp::Solve(conic, settings);
   a.iterations = sol.iterations;
   a.solver_ok = sdp::IsOptimal(sol.status);

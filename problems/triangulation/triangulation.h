@@ -61,6 +61,10 @@ struct SolveOptions {
   double cost_rel_tol = 1e-5;   ///< |cost - bound| / max(cost, 1) below this certifies
   bool refine = true;           ///< NLopt refinement of the reprojection error on the inliers
   bool dual_certificate_first = true;  ///< try local candidate + dual certificate before the SDP
+  /// Fast path: alternating projections searching the candidate's (non-unique) multipliers for a
+  /// PSD dual slack; each is one eigendecomposition of the relaxation's order (~1 ms at RT
+  /// n = 30).  Typical certified problems need 1-45; past the cap the full SDP runs.
+  int multiplier_search_iters = 60;
   double time_limit_s = 0.0;    ///< 0 = none
 };
 

@@ -1,6 +1,7 @@
 // The dual-certificate machinery against the full SDP: the multipliers' bound is valid for any
 // y, and at a tight problem's optimum it equals the SDP's optimal value.
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -59,6 +60,40 @@ TEST(DualCertificate, AgreesWithTheFullSdp) {
         internal::BoundFromMultipliers(conic, y, 100.0, nullptr);
     ASSERT_TRUE(perturbed.valid);
     EXPECT_LE(perturbed.bound, sdp_value + 1e-9);
+  }
+}
+
+// The fast path's search: no multipliers given, only the candidate.  The least-norm multipliers
+// are not PSD at these sizes; the alternating projections must find ones that are, and the
+// bound they give must be valid (never above the SDP optimum) and equal to the candidate's cost.
+// RTF is given its constraints with the dependent rows kept, as the fast path does.
+TEST(DualCertificate, MultiplierSearchCertifiesWithoutTheSdp) {
+  for (const Case c : {Case{Relaxation::RT, 20, 6}, Case{Relaxation::RT, 30, 10},
+                       Case{Relaxation::RTF, 4, 1}}) {
+    SCOPED_TRACE(std::string(RelaxationName(c.r)) + " n=" + std::to_string(c.n));
+    const SyntheticTrack tr = MakeSyntheticTrack(c.n, c.outliers, 3.0, 94);
+    const internal::ScaledScene s = internal::MakeScaledScene(tr.problem);
+    const internal::Qcqp q = internal::BuildQcqp(s, c.r, false);
+    const sdp::Solution sol = sdp::Solve(internal::ToConic(q));
+    ASSERT_TRUE(sdp::IsOptimal(sol.status)) << sdp::ToString(sol.status) << " " << sol.message;
+    const double sdp_value = -sol.cert.primal_obj;
+
+    const Eigen::Vector3d X = internal::PolishCandidate(tr.problem, true, tr.truth, {});
+    std::vector<int> inl;
+    TlsCost(tr.problem, X, &inl);
+    const Eigen::VectorXd z = internal::LiftPoint(s, c.r, X, inl);
+    const Eigen::VectorXd w =
+        q.V.cols() > 0 ? Eigen::VectorXd(Eigen::MatrixXd(q.V).transpose() * z) : z;
+    const double cost = q.cost.Quadratic(z);
+    const sdp::ConicProblem with_dependent = internal::ToConic(q, /*drop_dependent_rows=*/false);
+    const internal::MultiplierBound least_norm =
+        internal::CertifyCandidate(with_dependent, w, nullptr, 100.0, 0);
+    const internal::MultiplierBound searched =
+        internal::CertifyCandidate(with_dependent, w, nullptr, 100.0, 60, cost * (1.0 - 1e-6));
+    ASSERT_TRUE(searched.valid);
+    EXPECT_GE(searched.bound, least_norm.bound);
+    EXPECT_LE(searched.bound, sdp_value + 1e-7 * (1.0 + std::abs(sdp_value)));
+    EXPECT_NEAR(searched.bound, cost, 1e-5 * (1.0 + cost));
   }
 }
 

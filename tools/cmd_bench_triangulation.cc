@@ -63,7 +63,7 @@ struct Args {
 /// sigma in Fig. 3, 45 per cell in Fig. 4).
 struct Plan {
   std::vector<double> sigmas, big_sigmas;
-  int rt_trials = 0, rtf_trials = 0, big_trials = 0, timing_trials = 0, timing_trials_slow = 0;
+  int rt_trials = 0, rtf_trials = 0, big_trials = 0, timing_trials = 0;
 };
 
 Plan MakePlan(const Args& a) {
@@ -74,7 +74,6 @@ Plan MakePlan(const Args& a) {
   p.rtf_trials = std::max(1, a.trials / 5);
   p.big_trials = std::max(1, a.trials / 4);
   p.timing_trials = a.quick ? 3 : 10;
-  p.timing_trials_slow = a.quick ? 1 : 3;
   return p;
 }
 
@@ -198,6 +197,9 @@ struct TimingRow {
   int n = 0, k = 0;
   double sigma = 20;
   double target_s = 0;
+  /// Also time the full SDP (Triangulate without the fast path, sdp::Solve, csdp).  Off for RTF
+  /// n = 25: ~32000 constraints, a dense Schur complement of ~8 GB per iteration.
+  bool full_solves = true;
   int runs = 0, certified = 0, dual = 0, m = 0, csdp_ok = 0;
   double triangulate = NAN, full_sdp = NAN, solver = NAN, csdp = NAN, max_obj_diff = NAN;
   std::string note;
@@ -232,6 +234,8 @@ void RunTiming(TimingRow* row, int trials, const std::string& csdp, const fs::pa
     tt.push_back(fast.time_s);
     row->certified += fast.certified ? 1 : 0;
     row->dual += fast.dual_certificate ? 1 : 0;
+    ++row->runs;
+    if (!row->full_solves) continue;
     options.dual_certificate_first = false;  // always the full SDP solve
     tf.push_back(tri::Triangulate(s.problem, options).time_s);
 
@@ -241,7 +245,6 @@ void RunTiming(TimingRow* row, int trials, const std::string& csdp, const fs::pa
     const auto t0 = Clock::now();
     const sdp::Solution sol = sdp::Solve(sdp_problem);
     ts.push_back(Seconds(t0));
-    ++row->runs;
     if (!csdp.empty() && row->m <= kCsdpMaxConstraints) {
       const std::string file = (tmp / ("tri_" + std::to_string(i) + ".dat-s")).string();
       std::string why;
@@ -262,7 +265,8 @@ void RunTiming(TimingRow* row, int trials, const std::string& csdp, const fs::pa
     }
     if (std::max({tt.back(), tf.back(), ts.back(), tc.empty() ? 0.0 : tc.back()}) > kSlowSeconds) break;
   }
-  if (csdp.empty()) row->note = "csdp not found";
+  if (!row->full_solves) row->note = "full SDP not run (m ~ 51 n^2)";
+  else if (csdp.empty()) row->note = "csdp not found";
   else if (row->m > kCsdpMaxConstraints) row->note = "csdp skipped (m = " + std::to_string(row->m) + ")";
   row->triangulate = Median(tt);
   row->full_sdp = Median(tf);
@@ -634,17 +638,17 @@ int Run(const Args& args) {
       MakeTimingRow("RTF n=7", tri::Relaxation::RTF, 7, 2, 100e-3),
       MakeTimingRow("RTF n=25", tri::Relaxation::RTF, 25, 8, 60.0),
   };
+  timing.back().full_solves = false;
   const std::string csdp = bench::FindCsdp();
   std::error_code ec;
   const fs::path tmp = fs::temp_directory_path() / ("certigeo_bench_tri_" + std::to_string(::getpid()));
   fs::create_directories(tmp, ec);
   for (TimingRow& row : timing) {
-    const bool slow = row.relaxation == tri::Relaxation::RTF && row.n > 7;
-    if (slow && args.skip_rtf25) {
+    if (row.relaxation == tri::Relaxation::RTF && row.n > 7 && args.skip_rtf25) {
       row.note = "skipped (--skip-rtf25)";
       continue;
     }
-    RunTiming(&row, slow ? plan.timing_trials_slow : plan.timing_trials, csdp, tmp);
+    RunTiming(&row, plan.timing_trials, csdp, tmp);
   }
   fs::remove_all(tmp, ec);
 
@@ -752,7 +756,7 @@ void RegisterBenchTriangulationCommand(CLI::App* bench, int* exit_code) {
                   "write the Fig. 3 tightness plot (SVG): fraction tight vs sigma per relaxation");
   cmd->add_flag("--json", args->json, "print JSON instead of Markdown");
   cmd->add_flag("--quick", args->quick, "three noise levels, fewer timing runs");
-  cmd->add_flag("--skip-rtf25", args->skip_rtf25, "leave out the (slow) RTF n=25 timing row");
+  cmd->add_flag("--skip-rtf25", args->skip_rtf25, "leave out the RTF n=25 timing row");
   cmd->add_flag("--timing-only", args->timing_only,
                 "only the timing table (no Fig. 3, Fig. 4, Table 2 grid)");
   cmd->add_option("--threads", args->threads, "threads for the grid trials (timings run serially)")

@@ -160,6 +160,17 @@ Attempt SolveOne(const TriangulationProblem& problem, const ScaledScene& s, Rela
     }
   }
 
+  const int m_estimate = static_cast<int>(q.eq.size() + q.geq.size());
+  if (options.max_sdp_constraints > 0 && m_estimate > options.max_sdp_constraints) {
+    if (candidate == nullptr) {
+      a.X = LocalCandidate(problem, s, robust);
+      a.cost = internal::Objective(problem, robust, a.X, nullptr);
+    }
+    a.message = "no dual certificate for the local candidate, and the relaxation's " +
+                std::to_string(m_estimate) + " constraints exceed the full-solve limit (" +
+                std::to_string(options.max_sdp_constraints) + "): bound from the multipliers";
+    return a;
+  }
   sdp::Settings settings;
   if (options.time_limit_s > 0) {
     settings.time_limit_s = std::max(1e-3, options.time_limit_s - Seconds(t0));

@@ -65,6 +65,11 @@ struct SolveOptions {
   /// PSD dual slack; each is one eigendecomposition of the relaxation's order (~1 ms at RT
   /// n = 30).  Typical certified problems need 1-45; past the cap the full SDP runs.
   int multiplier_search_iters = 60;
+  /// Past this many constraints the full interior-point solve is not attempted (its dense
+  /// Schur complement is m x m; RTF has ~51 n^2 constraints, so n > 14): without a dual
+  /// certificate the result is then uncertified, with the multipliers' (valid) bound.  0 = no
+  /// limit.
+  int max_sdp_constraints = 6000;
   double time_limit_s = 0.0;    ///< 0 = none
 };
 

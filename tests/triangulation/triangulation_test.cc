@@ -1,6 +1,8 @@
 // Triangulate(): exactness on noise-free tracks, outliers, bound validity, the certificate's
 // invariant (certified => cost equals bound) and the coplanar-cameras trap of Appendix A.
+#include <cmath>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -109,6 +111,31 @@ TEST(Triangulate, FastPathAgreesWithFullSolve) {
     EXPECT_LT((fast.point - full.point).norm(), 1e-6);
     EXPECT_NEAR(fast.lower_bound, full.lower_bound, 1e-5 * std::max(full.cost, 1.0));
     EXPECT_EQ(fast.inliers, full.inliers);
+  }
+}
+
+// RTF at n = 25 (the paper's MOSEK ran out of memory there): the fast path certifies it
+// without the full SDP (~32000 constraints).  When the dual certificate is not found (here:
+// no multiplier search), the full solve is not attempted past max_sdp_constraints; the answer
+// is uncertified with a bound that is still valid.
+TEST(Triangulate, LargeRtfIsCertifiedByTheFastPathAndNeverAttemptsTheHugeSdp) {
+  SyntheticTrack tr = MakeSyntheticTrack(25, 8, 20.0, 4242);
+  tr.problem.relaxation = Relaxation::RTF;
+  SolveOptions o;
+  const TriangulationResult res = Triangulate(tr.problem, o);
+  ASSERT_TRUE(res.certified) << res.message;
+  EXPECT_TRUE(res.dual_certificate);
+  EXPECT_EQ(res.sdp_iterations, 0);
+  EXPECT_NEAR(res.cost, res.lower_bound, 1e-5 * res.cost);
+  EXPECT_LE(res.lower_bound, TlsCost(tr.problem, tr.truth, nullptr) * (1.0 + 1e-9));
+
+  o.multiplier_search_iters = 0;
+  const TriangulationResult capped = Triangulate(tr.problem, o);
+  EXPECT_FALSE(capped.certified);
+  EXPECT_EQ(capped.sdp_iterations, 0);
+  EXPECT_NE(capped.message.find("full-solve limit"), std::string::npos) << capped.message;
+  if (std::isfinite(capped.lower_bound)) {
+    EXPECT_LE(capped.lower_bound, res.cost * (1.0 + 1e-9));
   }
 }
 

@@ -7,6 +7,7 @@
 #include "problems/absolute_pose/leaf_decision.h"
 #include "problems/absolute_pose/pose_fit.h"
 #include "problems/absolute_pose/pose_space_bound.h"
+#include "bnb/thread_pool.h"
 #include "sdp/solver.h"
 
 namespace certigeo::absolute_pose {
@@ -234,16 +235,30 @@ std::vector<bnb::Fixing> PoseModule::Preprocess(double cutoff) const {
   if (order.empty()) {
     for (int j = 0; j < n; ++j) order.push_back(j);
   }
-  for (int j : order) {
-    if (std::chrono::steady_clock::now() >= options_.deadline) break;
-    if (j < 0 || j >= n || state[j] != bnb::Fix::Free) continue;
+  // Anchors are proven in waves of kWave from one snapshot of the fixings, the proofs of a wave
+  // in parallel: each proof is independent (~40-70 ms at N = 50), and a fixed wave size keeps
+  // the fixings, the box counts and so the whole result independent of the thread count.
+  constexpr std::size_t kWave = 4;
+  bnb::ThreadPool pool(options_.preprocess_threads);
+  std::size_t next = 0;
+  while (next < order.size() && std::chrono::steady_clock::now() < options_.deadline) {
     if (n - bnb::CountState(bnb::Node{0, -1, 0, state}, bnb::Fix::One) <= target) break;
-    state[j] = bnb::Fix::Zero;
-    const PoseSpaceResult ps =
-        PoseSpaceBound(data_, geo_, state, target, options_.preprocess_boxes, options_.deadline);
-    boxes_ += ps.boxes;
-    state[j] = bnb::Fix::Free;
-    if (ps.complete && ps.upper_bound <= target) fix_out(j);
+    std::vector<int> wave;
+    while (next < order.size() && wave.size() < kWave) {
+      const int j = order[next++];
+      if (j >= 0 && j < n && state[j] == bnb::Fix::Free) wave.push_back(j);
+    }
+    std::vector<PoseSpaceResult> proofs(wave.size());
+    pool.ParallelFor(static_cast<int>(wave.size()), [&](int k) {
+      std::vector<bnb::Fix> anchored = state;
+      anchored[wave[k]] = bnb::Fix::Zero;
+      proofs[k] = PoseSpaceBound(data_, geo_, anchored, target, options_.preprocess_boxes,
+                                 options_.deadline);
+    });
+    for (std::size_t k = 0; k < wave.size(); ++k) {
+      boxes_ += proofs[k].boxes;
+      if (proofs[k].complete && proofs[k].upper_bound <= target) fix_out(wave[k]);
+    }
   }
   return fixings;
 }

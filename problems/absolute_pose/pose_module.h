@@ -45,6 +45,7 @@ struct ModuleOptions {
   /// inlier proves that no pose beats the incumbent.  Empty: every match in index order.
   std::vector<int> preprocess_order;
   std::int64_t preprocess_boxes = 200000;  ///< box budget per anchor (0 = no anchor proofs)
+  int preprocess_threads = 1;  ///< threads for the anchor proofs (0 = all cores)
 };
 
 class PoseModule {

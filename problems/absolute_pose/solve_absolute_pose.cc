@@ -42,6 +42,7 @@ ModuleOptions ToModuleOptions(const SolveOptions& options) {
   mo.leaf_max_cubes = options.leaf_max_cubes;
   mo.pose_space_boxes = options.use_pose_space ? options.pose_space_boxes : 0;
   if (!options.use_anchor_proofs) mo.preprocess_boxes = 0;
+  mo.preprocess_threads = options.num_threads;
   return mo;
 }
 

@@ -158,7 +158,7 @@ Solution Solver::Impl::Run() {
   best_Z = s.Z;
   double best_merit = std::numeric_limits<double>::infinity();
   double best_gap = best_merit, best_pinf = best_merit, best_dinf = best_merit;
-  double best_ray = best_merit;
+  double best_ray = best_merit, best_mu = best_merit;
   int since_best = 0;
   Status status = Status::MaxIterations;
   std::string message = "iteration limit reached";
@@ -187,16 +187,24 @@ Solution Solver::Impl::Run() {
     const bool primal_ray = PrimalInfeasibleRay(me, &ray_p);
     const bool dual_ray = DualInfeasibleRay(me, &ray_d);
     // The reference values move only when progress is declared, so a slow but steady
-    // decrease (a few percent per iteration) still counts.
+    // decrease (a few percent per iteration) still counts.  While both residuals are met and
+    // the relative gap is still large, halving mu counts as well: with the objectives
+    // crossing zero from opposite sides the relative gap stays near 1 for many iterations
+    // while mu falls steadily (seen on RTF triangulation relaxations).  Not near the end,
+    // where a falling mu with a stuck gap is the stall the test is for.
+    const double mu_now = internal::Complementarity(cp, s.X, s.Z) / std::max(1, cp.degree);
+    const bool mu_progress = me.gap_rel > 0.1 && me.pinf < settings.tol_feas &&
+                             me.dinf < settings.tol_feas && mu_now < 0.5 * best_mu;
     const bool progress = me.gap_rel < 0.9 * best_gap || me.pinf < 0.9 * best_pinf ||
                           me.dinf < 0.9 * best_dinf || ray_p < 0.9 * best_ray ||
-                          ray_d < 0.9 * best_ray;
+                          ray_d < 0.9 * best_ray || mu_progress;
     since_best = progress ? 0 : since_best + 1;
     if (progress) {
       best_ray = std::min({best_ray, ray_p, ray_d});
       best_gap = std::min(best_gap, me.gap_rel);
       best_pinf = std::min(best_pinf, me.pinf);
       best_dinf = std::min(best_dinf, me.dinf);
+      best_mu = std::min(best_mu, mu_now);
     }
     if (me.tier_merit(settings) < best_merit) {
       best_merit = me.tier_merit(settings);

@@ -66,12 +66,14 @@ TEST(DualCertificate, AgreesWithTheFullSdp) {
 // The fast path's search: no multipliers given, only the candidate.  The least-norm multipliers
 // are not PSD at these sizes; the alternating projections must find ones that are, and the
 // bound they give must be valid (never above the SDP optimum) and equal to the candidate's cost.
-// RTF is given its constraints with the dependent rows kept, as the fast path does.
+// RTF is given its constraints with the dependent rows kept, as the fast path does.  Seed 91 is
+// also a solver regression: its RTF n = 4 SDP once stopped with "no progress" (the relative
+// gap stays near 1 while the objectives cross zero; CSDP solves it, optimum -1.00048).
 TEST(DualCertificate, MultiplierSearchCertifiesWithoutTheSdp) {
   for (const Case c : {Case{Relaxation::RT, 20, 6}, Case{Relaxation::RT, 30, 10},
                        Case{Relaxation::RTF, 4, 1}}) {
     SCOPED_TRACE(std::string(RelaxationName(c.r)) + " n=" + std::to_string(c.n));
-    const SyntheticTrack tr = MakeSyntheticTrack(c.n, c.outliers, 3.0, 94);
+    const SyntheticTrack tr = MakeSyntheticTrack(c.n, c.outliers, 3.0, 91);
     const internal::ScaledScene s = internal::MakeScaledScene(tr.problem);
     const internal::Qcqp q = internal::BuildQcqp(s, c.r, false);
     const sdp::Solution sol = sdp::Solve(internal::ToConic(q));

@@ -24,6 +24,12 @@ include(cmake/certigeoLibrary.cmake)
 if(CERTIGEO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # Under ASan, Eigen stops assuming glibc's 16-byte malloc alignment and switches to its own
+  # aligned allocator, while Debian's (unsanitized) libopengv was built with the assumption.
+  # The Eigen templates both instantiate are merged at load time, so a buffer allocated by one
+  # convention was freed by the other (ASan "bad-free" in opengv::fivept_nister).  ASan's malloc
+  # is 16-byte aligned on x86-64: keep the assumption so both sides agree, as in Release.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

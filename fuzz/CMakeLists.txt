@@ -17,6 +17,8 @@ foreach(lib certigeo_sdp certigeo_bnb certigeo_io certigeo_problem_common certig
             certigeo_relative_pose certigeo_triangulation)
   target_compile_options(${lib} PRIVATE ${_fuzz_cflags})
   target_link_options(${lib} INTERFACE -fsanitize=${CERTIGEO_FUZZ_SANITIZERS})
+  # Same Eigen allocator convention as the unsanitized libopengv (see the top CMakeLists.txt).
+  target_compile_definitions(${lib} PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endforeach()
 if(TARGET certigeo)
   target_compile_options(certigeo PRIVATE -fsanitize=${CERTIGEO_FUZZ_SANITIZERS})

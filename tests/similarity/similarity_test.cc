@@ -102,7 +102,10 @@ TEST(SimilaritySolve, NeverBelowExhaustiveSearchOnSmallScenes) {
       ++certified;
       EXPECT_EQ(r.upper_bound, r.num_inliers);
     } else {
-      EXPECT_EQ(r.status, "numerical_trouble") << trial << " " << r.message;
+      // Not certified is fine when it says so: numerical trouble, or the 60 s limit (one of
+      // these adversarial scenes takes ~10 s in Release and hits it in the sanitizer build).
+      EXPECT_TRUE(r.status == "numerical_trouble" || r.status == "time_limit")
+          << trial << " " << r.status << " " << r.message;
     }
   }
   EXPECT_GE(certified, trials / 2) << "certified " << certified << " of " << trials;

@@ -172,6 +172,7 @@ Attempt SolveOne(const TriangulationProblem& problem, const ScaledScene& s, Rela
     return a;
   }
   sdp::Settings settings;
+  settings.tol_gap_rel = options.sdp_tol_gap_rel;
   if (options.time_limit_s > 0) {
     settings.time_limit_s = std::max(1e-3, options.time_limit_s - Seconds(t0));
   }

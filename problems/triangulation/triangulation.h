@@ -70,6 +70,12 @@ struct SolveOptions {
   /// certificate the result is then uncertified, with the multipliers' (valid) bound.  0 = no
   /// limit.
   int max_sdp_constraints = 6000;
+  /// Relative gap at which the full interior-point solve stops.  The certificate never relies
+  /// on it (the bound is re-derived from y; certifying needs rank one and cost = bound to
+  /// cost_rel_tol), and RTF solves often stall just above 1e-8.  Measured: 1e-7 certifies the
+  /// same as 1e-8 (stress seed 34: 294/300; kapture 1037/1039; Oxford first 150: 147) and cuts
+  /// ~15% of the Oxford time; 1e-6 cuts 35% but loses 3% of the stress certificates (rank test).
+  double sdp_tol_gap_rel = 1e-7;
   double time_limit_s = 0.0;    ///< 0 = none
 };
 

@@ -710,7 +710,7 @@ int Run(const Args& args) {
   for (const TimingRow& r : timing) {
     const bool met = std::isfinite(r.triangulate) && r.triangulate < r.target_s;
     md << "| " << r.label << " | " << r.k << " | " << r.runs << " | " << r.certified << " ("
-       << r.dual << ") | " << r.m
+       << r.dual << ") | " << (r.m > 0 ? std::to_string(r.m) : std::string("-"))
        << " | " << FmtTime(r.triangulate) << " | " << FmtTime(r.full_sdp) << " | " << FmtTime(r.solver)
        << " | " << (r.note.empty() ? FmtTime(r.csdp) : r.note) << " | " << Fmt("%.2f", r.solver / r.csdp)
        << " | " << Fmt("%.1e", r.max_obj_diff) << " | < " << FmtTime(r.target_s) << " | "

@@ -4,14 +4,16 @@
 # or UBSan report stops the test process with an error, so the run is clean only if ctest passes.
 # Usage: scripts/sanitize.sh [extra ctest args...]
 # Env:   SANITIZE_JOBS (build and ctest parallelism, default 2), SANITIZE_BUILD (default
-#        build-asan), SANITIZE_EXCLUDE (ctest -E regex; default: none, the whole suite runs).
+#        build-asan), SANITIZE_EXCLUDE (ctest -E regex; default certigeo_downstream; set it empty
+#        to run that too).
 # Exit status: ctest's (0 = clean).
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${SANITIZE_BUILD:-$ROOT/build-asan}"
 JOBS="${SANITIZE_JOBS:-2}"
-EXCLUDE="${SANITIZE_EXCLUDE:-}"
+# certigeo_downstream builds a separate, unsanitized project against the install tree.
+EXCLUDE="${SANITIZE_EXCLUDE-certigeo_downstream}"
 
 # halt_on_error: the first finding fails the test; detect_leaks: LeakSanitizer at exit.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_string_checks=1}"

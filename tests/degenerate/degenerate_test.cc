@@ -64,7 +64,14 @@ bool HasNonFinite(const json& j) {
   return false;
 }
 
-constexpr double kLimitS = 4.0;  // every solve is guarded; each test stays below 5 s
+// Every solve is guarded by a time limit so that nothing can hang; each test stays below 5 s
+// in Release.  Sanitized builds run ~5x slower, and a solve cut by the limit is (correctly) not
+// certified, so the guard scales with the build.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kLimitS = 20.0;
+#else
+constexpr double kLimitS = 4.0;
+#endif
 
 struct Solved {
   api::SolveResponse r;

@@ -115,6 +115,18 @@ std::string Fresh(const std::string& name) {
   return p.string();
 }
 
+// Starts `certigeo batch input --out out --threads 1 --quiet` as a child process (to be killed
+// or waited for by the test); the pid, or -1 when fork fails.
+pid_t SpawnBatch(const std::string& input, const std::string& out) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(CERTIGEO_BINARY, CERTIGEO_BINARY, "batch", input.c_str(), "--out", out.c_str(),
+          "--threads", "1", "--quiet", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
 TEST(CliBatch, SolvesEveryLineOnceAndCopiesIds) {
   const Batch b = WriteBatch("batch_all.jsonl");
   const std::string out = Fresh("batch_all_out.jsonl");
@@ -180,13 +192,8 @@ TEST(CliBatch, ResumesAfterSigkillWithoutLossOrDuplicates) {
   ASSERT_EQ(expected.size(), b.problem_lines.size());
 
   const std::string out = Fresh("batch_kill_out.jsonl");
-  const pid_t pid = fork();
+  const pid_t pid = SpawnBatch(b.input, out);
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    execl(CERTIGEO_BINARY, CERTIGEO_BINARY, "batch", b.input.c_str(), "--out", out.c_str(),
-          "--threads", "1", "--quiet", static_cast<char*>(nullptr));
-    _exit(127);
-  }
   // Kill it once a few lines are out but well before the end.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   std::size_t lines_at_kill = 0;
@@ -260,13 +267,8 @@ namespace {
 TEST(CliBatch, RefusesAnOutputAnotherBatchIsWriting) {
   const Batch b = WriteBatch("batch_lock.jsonl");
   const std::string out = Fresh("batch_lock_out.jsonl");
-  const pid_t pid = fork();
+  const pid_t pid = SpawnBatch(b.input, out);
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    execl(CERTIGEO_BINARY, CERTIGEO_BINARY, "batch", b.input.c_str(), "--out", out.c_str(),
-          "--threads", "1", "--quiet", static_cast<char*>(nullptr));
-    _exit(127);
-  }
   // Once the first run has written a line it holds the lock.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (std::chrono::steady_clock::now() < deadline && ReadLines(out).empty()) {

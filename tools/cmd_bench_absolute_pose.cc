@@ -89,16 +89,9 @@ int Run(const PoseBenchArgs& args) {
     std::cerr << "certigeo bench absolute-pose: --trials must be >= 1\n";
     return kExitBadInput;
   }
-  for (int n : args.sweep_ns)
-    if (n < 4 || n > 2000) {
-      std::cerr << "certigeo bench absolute-pose: --ns must be in 4..2000\n";
-      return kExitBadInput;
-    }
-  for (double r : args.sweep_ratios)
-    if (!(r >= 0.0 && r <= 0.9)) {
-      std::cerr << "certigeo bench absolute-pose: --outlier-ratios must be in [0, 0.9]\n";
-      return kExitBadInput;
-    }
+  if (!CheckPoseSweep("certigeo bench absolute-pose", args.sweep_ns, 4, args.sweep_ratios)) {
+    return kExitBadInput;
+  }
   const std::vector<Cell> cells = Grid(args);
   PlotSpec plot;
   plot.title = "certigeo bench absolute-pose: median solve time vs N";
@@ -253,14 +246,7 @@ void RegisterBenchAbsolutePoseCommand(CLI::App* bench, int* exit_code) {
                   "(--ns x --outlier-ratios)")
       ->check(CLI::IsMember({"default", "small", "sweep"}))
       ->capture_default_str();
-  cmd->add_option("--ns", args->sweep_ns, "--grid sweep: numbers of correspondences")
-      ->delimiter(',')
-      ->capture_default_str();
-  cmd->add_option("--outlier-ratios", args->sweep_ratios, "--grid sweep: outlier ratios (0..0.9)")
-      ->delimiter(',')
-      ->capture_default_str();
-  cmd->add_option("--plot", args->plot,
-                  "write the median time vs N (one line per outlier ratio) as SVG to this file");
+  AddPoseSweepOptions(cmd, &args->sweep_ns, &args->sweep_ratios, &args->plot);
   cmd->add_flag("--ablation", args->ablation,
                 "also run N = 12/16 with each bound switched off (node counts per bound)");
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });

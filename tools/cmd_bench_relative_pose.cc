@@ -72,16 +72,9 @@ double Max(const std::vector<double>& v) {
 }
 
 int Run(const RelBenchArgs& args) {
-  for (int n : args.sweep_ns)
-    if (n < 5 || n > 2000) {
-      std::cerr << "certigeo bench relative-pose: --ns must be in 5..2000\n";
-      return kExitBadInput;
-    }
-  for (double r : args.sweep_ratios)
-    if (!(r >= 0.0 && r <= 0.9)) {
-      std::cerr << "certigeo bench relative-pose: --outlier-ratios must be in [0, 0.9]\n";
-      return kExitBadInput;
-    }
+  if (!CheckPoseSweep("certigeo bench relative-pose", args.sweep_ns, 5, args.sweep_ratios)) {
+    return kExitBadInput;
+  }
   std::vector<CellResult> results;
   bool all_certified = true;
   for (const Cell& cell : Grid(args)) {
@@ -169,14 +162,7 @@ void RegisterBenchRelativePoseCommand(CLI::App* bench, int* exit_code) {
   cmd->add_option("--grid", args->grid, "default (N = 8..70), small, or sweep (--ns x --outlier-ratios)")
       ->check(CLI::IsMember({"default", "small", "sweep"}))
       ->capture_default_str();
-  cmd->add_option("--ns", args->sweep_ns, "--grid sweep: numbers of correspondences")
-      ->delimiter(',')
-      ->capture_default_str();
-  cmd->add_option("--outlier-ratios", args->sweep_ratios, "--grid sweep: outlier ratios (0..0.9)")
-      ->delimiter(',')
-      ->capture_default_str();
-  cmd->add_option("--plot", args->plot,
-                  "write the median time vs N (one line per outlier ratio) as SVG to this file");
+  AddPoseSweepOptions(cmd, &args->sweep_ns, &args->sweep_ratios, &args->plot);
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }
 

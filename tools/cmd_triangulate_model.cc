@@ -35,6 +35,7 @@
 #include "io/colmap_io.h"
 #include "io/strecha.h"
 #include "problems/triangulation/triangulation.h"
+#include "problems/triangulation/triangulation_json.h"
 #include "tools/commands.h"
 #include "tools/json_util.h"
 #include "tools/verbosity.h"
@@ -57,6 +58,8 @@ struct Args {
   int min_track_length = 2;
   double time_limit_s = 0.0;
   int max_tracks = 0;
+  std::vector<std::uint64_t> tracks;  ///< only these point3D ids (empty: all)
+  std::string export_problems_dir;    ///< write each solved track as a `certigeo solve` file
   bool text = false, jsonl = false, json = false, quiet = false;
 };
 
@@ -370,6 +373,10 @@ bool BuildJobs(const Scene& scene, const Args& args, tri::Relaxation relaxation,
   }
   for (const auto& [pid, point] : scene.model.points3D) {
     if (args.max_tracks > 0 && static_cast<int>(jobs->size()) >= args.max_tracks) break;
+    if (!args.tracks.empty() &&
+        std::find(args.tracks.begin(), args.tracks.end(), pid) == args.tracks.end()) {
+      continue;
+    }
     Job job;
     job.point3D_id = pid;
     job.problem.relaxation = relaxation;
@@ -491,6 +498,20 @@ nlohmann::json JobJson(const Job& job) {
   return j;
 }
 
+// One `certigeo solve` file per track that is solved (so a single track can be re-run alone).
+bool ExportProblems(const std::vector<Job>& jobs, const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return false;
+  for (const Job& job : jobs) {
+    if (!job.skip.empty()) continue;
+    std::ofstream out(fs::path(dir) / ("point_" + std::to_string(job.point3D_id) + ".json"));
+    out << tri::ProblemToJson(job.problem).dump() << "\n";
+    if (!out) return false;
+  }
+  return true;
+}
+
 bool WriteReport(const std::vector<Job>& jobs, const std::string& path, bool jsonl) {
   std::ofstream out(path);
   out << std::setprecision(10);
@@ -587,6 +608,16 @@ int Run(const Args& args) {
     return kExitBadInput;
   }
 
+  if (!args.tracks.empty() && jobs.empty()) {
+    std::cerr << kCmd << ": none of the --track ids is a point of the model\n";
+    return kExitBadInput;
+  }
+  if (!args.export_problems_dir.empty() && !ExportProblems(jobs, args.export_problems_dir)) {
+    std::cerr << kCmd << ": cannot write the problem files to " << args.export_problems_dir
+              << "\n";
+    return kExitBadInput;
+  }
+
   tri::SolveOptions options;
   options.time_limit_s = args.time_limit_s;
   const int threads = args.threads > 0 ? args.threads
@@ -655,6 +686,10 @@ void RegisterTriangulateModelCommand(CLI::App* app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--time-limit", args->time_limit_s, "per-track time limit in seconds (0 = none)");
   cmd->add_option("--max-tracks", args->max_tracks, "only the first N tracks (0 = all)");
+  cmd->add_option("--track", args->tracks, "only the tracks with these point3D ids (repeatable)");
+  cmd->add_option("--export-problems", args->export_problems_dir,
+                  "also write every solved track as DIR/point_<id>.json (a `certigeo solve` "
+                  "triangulation file)");
   cmd->add_flag("--text", args->text, "write the output model as text (default: as the input)");
   cmd->add_flag("--jsonl", args->jsonl, "write report.jsonl (one JSON object per point)");
   cmd->add_flag("--json", args->json, "print the summary as JSON");

@@ -101,6 +101,7 @@ struct Attempt {
   double bound = -std::numeric_limits<double>::infinity();  // px^2
   std::vector<double> eigenvalues;
   int iterations = 0;
+  bool used_tf = false;  ///< inlier-set route: some subset needed TF
   std::string message;
 };
 
@@ -118,9 +119,13 @@ double OneInlierCost(const TriangulationProblem& problem) {
   return best;
 }
 
+// Which parts of SolveOne run: the candidate's dual certificate, the full interior-point
+// solve, or both (fast path first).
+enum class Stage { kFastPath, kFullSolve, kBoth };
+
 Attempt SolveOne(const TriangulationProblem& problem, const ScaledScene& s, Relaxation r,
                  const SolveOptions& options, const Eigen::Vector3d* candidate,
-                 Clock::time_point t0) {
+                 Clock::time_point t0, Stage stage = Stage::kBoth) {
   Attempt a;
   const bool robust = internal::IsRobust(r);
   const internal::Qcqp q = internal::BuildQcqp(s, r, false);
@@ -136,9 +141,11 @@ Attempt SolveOne(const TriangulationProblem& problem, const ScaledScene& s, Rela
   };
 
   // Fast path: the candidate's multipliers from the KKT conditions, no SDP.
-  if (candidate != nullptr && options.dual_certificate_first) {
+  if (candidate != nullptr) {
     a.X = *candidate;
     a.cost = internal::Objective(problem, robust, a.X, nullptr);
+  }
+  if (candidate != nullptr && options.dual_certificate_first && stage != Stage::kFullSolve) {
     Eigen::VectorXd w;
     double U = 0.0;
     lift_cost(a.X, &w, &U);
@@ -160,6 +167,10 @@ Attempt SolveOne(const TriangulationProblem& problem, const ScaledScene& s, Rela
     }
   }
 
+  if (stage == Stage::kFastPath) {
+    a.message = "no dual certificate for the local candidate";
+    return a;
+  }
   const int m_estimate = static_cast<int>(q.eq.size() + q.geq.size());
   if (options.max_sdp_constraints > 0 && m_estimate > options.max_sdp_constraints) {
     if (candidate == nullptr) {
@@ -232,6 +243,161 @@ Attempt SolveOne(const TriangulationProblem& problem, const ScaledScene& s, Rela
   return a;
 }
 
+// The inlier-set route.  A point whose outlier views are O and inliers S costs
+// sum_O c_i + sum_S r_i^2 >= sum_O c_i + L2*(S), L2*(S) the plain least-squares optimum on S.
+// With K the fewest views whose smallest truncations sum to at least the candidate's cost
+// (F_K), every O with |O| >= K costs at least the candidate, so
+//     TLS optimum >= min( F_K, min_{|O| < K} sum_O c_i + LB(S) ),
+// LB(S) the non-robust T (else TF) relaxation's bound on L2*(S), 0 when |S| < 2.  Cheap when
+// K is small: K = 1 (every view an inlier below the smallest truncation) is one T solve on all
+// views.  T stays tight on coplanar-centre tracks (every 3-view track) where RT is not, so
+// this certifies most of them without the much larger RTF.
+Attempt InlierSetAttempt(const TriangulationProblem& problem, const SolveOptions& options,
+                         const Eigen::Vector3d& X0, Clock::time_point t0) {
+  const int n = problem.size();
+  std::vector<double> c(n);
+  for (int i = 0; i < n; ++i) c[i] = problem.threshold_px[i] * problem.threshold_px[i];
+  std::vector<double> sorted_c = c;
+  std::sort(sorted_c.begin(), sorted_c.end());
+
+  Attempt a;
+  a.X = X0;
+  a.cost = TlsCost(problem, X0, nullptr);
+  // A subset's optimum may beat the candidate; then the route restarts once from it.
+  for (int pass = 0; pass < 2; ++pass) {
+    int K = 0;
+    double floor_K = 0.0;
+    while (K < n && floor_K < a.cost) floor_K += sorted_c[K++];
+    double count = 0.0, binom = 1.0;
+    for (int k = 0; k < K; ++k) {
+      count += binom;
+      binom = binom * (n - k) / (k + 1);
+    }
+    if (options.max_inlier_sets <= 0 || count > options.max_inlier_sets) {
+      a.message = "inlier-set route: " + std::to_string(static_cast<long long>(count)) +
+                  " outlier sets exceed max_inlier_sets";
+      a.bound = -std::numeric_limits<double>::infinity();
+      return a;
+    }
+    const double tol = 0.5 * options.cost_rel_tol * std::max(a.cost, 1.0);
+    SolveOptions sub_options = options;
+    sub_options.refine = true;
+    double bound = floor_K;
+    bool complete = true, better = false, all_dual = true, used_tf = false;
+    std::vector<int> outliers;  // current combination, ascending
+    int solves = 0;
+    std::vector<double> binding_eigenvalues;
+    // Every outlier set of size k < K, in lexicographic order.
+    for (int k = 0; k < K && complete && !better; ++k) {
+      outliers.resize(k);
+      for (int j = 0; j < k; ++j) outliers[j] = j;
+      while (true) {
+        double base = 0.0;
+        std::vector<bool> out(n, false);
+        for (int j : outliers) {
+          base += c[j];
+          out[j] = true;
+        }
+        double lb = 0.0;
+        if (a.cost - base > tol && n - k >= 2) {
+          TriangulationProblem sub;
+          for (int i = 0; i < n; ++i) {
+            if (out[i]) continue;
+            sub.cameras.push_back(problem.cameras[i]);
+            sub.observations.push_back(problem.observations[i]);
+            sub.threshold_px.push_back(problem.threshold_px[i]);
+          }
+          // A subset that fails validation (coincident centres) keeps LB = 0, still valid.
+          if (sub.Validate(nullptr)) {
+            if (options.time_limit_s > 0) {
+              sub_options.time_limit_s = std::max(1e-3, options.time_limit_s - Seconds(t0));
+            }
+            sub.relaxation = Relaxation::T;
+            TriangulationResult rs = Triangulate(sub, sub_options);
+            ++solves;
+            if (!rs.certified) {
+              sub.relaxation = Relaxation::TF;
+              const TriangulationResult tf = Triangulate(sub, sub_options);
+              ++solves;
+              used_tf = true;
+              if (tf.lower_bound > rs.lower_bound || tf.certified) rs = tf;
+            }
+            if (std::isfinite(rs.lower_bound)) lb = std::max(0.0, rs.lower_bound);
+            all_dual = all_dual && rs.dual_certificate;
+            if (k == 0 || base + lb < bound) binding_eigenvalues = rs.eigenvalues;
+            const double moved = TlsCost(problem, rs.point, nullptr);
+            if (moved < a.cost - tol) {
+              a.X = rs.point;
+              a.cost = moved;
+              better = true;
+              break;
+            }
+          }
+        }
+        bound = std::min(bound, base + lb);
+        // Past this the minimum can no longer reach the cost: the route cannot certify.
+        if (bound < a.cost - options.cost_rel_tol * std::max(a.cost, 1.0)) {
+          complete = false;
+          break;
+        }
+        if (options.time_limit_s > 0 && Seconds(t0) > options.time_limit_s) {
+          complete = false;
+          break;
+        }
+        // Next combination of k indices out of n.
+        int j = k - 1;
+        while (j >= 0 && outliers[j] == n - k + j) --j;
+        if (j < 0) break;
+        ++outliers[j];
+        for (int l = j + 1; l < k; ++l) outliers[l] = outliers[l - 1] + 1;
+      }
+    }
+    if (better) continue;
+    // Only the minimum over every outlier set is a bound; an interrupted enumeration has none.
+    a.bound = complete ? bound : -std::numeric_limits<double>::infinity();
+    a.certified = complete && CostMatchesBound(a.cost, a.bound, options);
+    a.dual_certificate = a.certified && all_dual;
+    a.eigenvalues = binding_eigenvalues;
+    a.used_tf = used_tf;
+    const std::string relax = used_tf ? "T/TF" : "T";
+    if (!a.certified) {
+      a.message = "inlier-set route: the bound does not reach the cost";
+    } else if (K <= 1) {
+      a.message = "certified: every view an inlier below the smallest truncation, and the "
+                  "non-robust " + relax + " relaxation's bound equals the cost";
+    } else {
+      a.message = "certified by the inlier-set route: every outlier set of at most " +
+                  std::to_string(K - 1) + " views bounded by the non-robust " + relax +
+                  " relaxation on its inliers (" + std::to_string(solves) +
+                  " solves); the minimum equals the cost";
+    }
+    return a;
+  }
+  a.message = "inlier-set route: a subset's optimum kept improving the candidate";
+  a.bound = -std::numeric_limits<double>::infinity();
+  return a;
+}
+
+// One step of the relaxation sequence.
+struct Step {
+  Relaxation r;
+  Stage stage;
+  bool inlier_sets = false;  ///< InlierSetAttempt (r: the relaxation reported for it)
+};
+
+// auto: the fast paths first (RT's, then the all-inlier route's), then RT's and RTF's full
+// solves; the paper's order (RT, then RTF) when the fast path is off.
+std::vector<Step> StepsFor(Relaxation requested, const SolveOptions& options) {
+  if (requested != Relaxation::Auto) return {{requested, Stage::kBoth}};
+  if (!options.dual_certificate_first) {
+    return {{Relaxation::RT, Stage::kBoth}, {Relaxation::RTF, Stage::kBoth}};
+  }
+  return {{Relaxation::RT, Stage::kFastPath},
+          {Relaxation::T, Stage::kBoth, true},
+          {Relaxation::RT, Stage::kFullSolve},
+          {Relaxation::RTF, Stage::kBoth}};
+}
+
 }  // namespace
 
 TriangulationResult Triangulate(const TriangulationProblem& problem, const SolveOptions& options) {
@@ -244,31 +410,32 @@ TriangulationResult Triangulate(const TriangulationProblem& problem, const Solve
     return res;
   }
   const ScaledScene s = internal::MakeScaledScene(problem);
-  std::vector<Relaxation> order;
-  if (problem.relaxation == Relaxation::Auto) {
-    order = {Relaxation::RT, Relaxation::RTF};
-  } else {
-    order = {problem.relaxation};
-  }
+  const std::vector<Step> steps = StepsFor(problem.relaxation, options);
+  // T and TF requested explicitly score plain least squares; everything else TLS.
+  const bool robust_problem =
+      problem.relaxation == Relaxation::Auto || internal::IsRobust(problem.relaxation);
   Attempt best;
-  Relaxation used = order.front();
+  Relaxation used = steps.front().r;
   bool have = false;
-  Relaxation last_tried = order.front();
+  Relaxation last_tried = steps.front().r;
   std::optional<Eigen::Vector3d> candidate;
-  for (Relaxation r : order) {
+  for (const Step& step : steps) {
+    const Relaxation r = step.r;
+    if (step.inlier_sets && !candidate) continue;
     last_tried = r;
-    const bool robust = internal::IsRobust(r);
     if (options.dual_certificate_first && !candidate) {
-      candidate = LocalCandidate(problem, s, robust);
+      candidate = LocalCandidate(problem, s, robust_problem);
     }
-    Attempt a = SolveOne(problem, s, r, options, candidate ? &*candidate : nullptr, t0);
+    const Eigen::Vector3d* cand = candidate ? &*candidate : nullptr;
+    Attempt a = step.inlier_sets ? InlierSetAttempt(problem, options, *cand, t0)
+                                 : SolveOne(problem, s, r, options, cand, t0, step.stage);
     res.sdp_iterations += a.iterations;
-    // Keep the best point; the largest valid bound (both relaxations bound the same problem).
+    // Keep the best point; the largest valid bound (every step bounds the same problem).
     if (!have || a.certified || a.cost < best.cost) {
       const double keep_bound = have ? std::max(best.bound, a.bound) : a.bound;
       best = a;
       best.bound = keep_bound;
-      used = r;
+      used = a.used_tf ? Relaxation::TF : r;
     } else {
       best.bound = std::max(best.bound, a.bound);
     }
@@ -280,7 +447,7 @@ TriangulationResult Triangulate(const TriangulationProblem& problem, const Solve
   // Not certified: the bound is the best over every relaxation tried, so report the last
   // (strongest) one rather than the one whose point happened to be kept.
   if (!best.certified) used = last_tried;
-  const bool robust = internal::IsRobust(used);
+  const bool robust = robust_problem;
   res.relaxation_used = used;
   res.point = best.X;
   res.cost = internal::Objective(problem, robust, best.X, &res.inliers);

@@ -8,7 +8,10 @@
 //
 // a view being an inlier when its squared reprojection error is below c_i (and its depth is
 // positive).  Relaxations: T (epipolar), TF (fractional), RT (robust epipolar), RTF (robust
-// fractional); "auto" runs RT and falls back to RTF when RT is not tight.
+// fractional); "auto" runs RT and falls back to RTF when RT is not tight (with two exact
+// shortcuts first: RT's dual certificate for a local candidate, and the inlier-set route that
+// bounds the TLS cost by non-robust T/TF relaxations on the few inlier sets that could beat
+// the candidate; see SolveOptions).
 //
 // Certified means: the relaxed solution is rank one (lambda_2 / lambda_1 < rank_tol) AND the
 // TLS cost of the recovered, refined point equals the relaxation's lower bound to cost_rel_tol.
@@ -70,6 +73,12 @@ struct SolveOptions {
   /// certificate the result is then uncertified, with the multipliers' (valid) bound.  0 = no
   /// limit.
   int max_sdp_constraints = 6000;
+  /// auto's inlier-set route (after RT's fast path): a point with outlier views O and inliers S
+  /// costs sum_O c_i + (least squares on S), so enumerating the outlier sets small enough to
+  /// beat the candidate, each bounded by the non-robust T (else TF) relaxation on its inliers,
+  /// bounds the TLS optimum.  Tried when at most this many sets need a bound (1 when every view
+  /// is an inlier below the smallest truncation); 0 disables the route.
+  int max_inlier_sets = 64;
   /// Relative gap at which the full interior-point solve stops.  The certificate never relies
   /// on it (the bound is re-derived from y; certifying needs rank one and cost = bound to
   /// cost_rel_tol), and RTF solves often stall just above 1e-8.  Measured: 1e-7 certifies the

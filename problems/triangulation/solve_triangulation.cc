@@ -315,7 +315,10 @@ Attempt InlierSetAttempt(const TriangulationProblem& problem, const SolveOptions
             sub.relaxation = Relaxation::T;
             TriangulationResult rs = Triangulate(sub, sub_options);
             ++solves;
-            if (!rs.certified) {
+            // Only a bound below what this set must cost needs the (larger) TF relaxation;
+            // sets holding an outlier view usually clear it by far with T's bound alone.
+            const double need = a.cost - base - options.cost_rel_tol * std::max(a.cost, 1.0);
+            if (!rs.certified && !(rs.lower_bound >= need)) {
               sub.relaxation = Relaxation::TF;
               const TriangulationResult tf = Triangulate(sub, sub_options);
               ++solves;

@@ -1,6 +1,7 @@
 // Triangulate(): relaxation solve, recovery, certificate; BuildRelaxationSdp().
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -119,6 +120,23 @@ double OneInlierCost(const TriangulationProblem& problem) {
   return best;
 }
 
+// z z' is feasible for the relaxation, to round-off (the lift of a true point is; checked, not
+// assumed): every equality and inequality, and z in the face that the reduction keeps.
+bool LiftFeasible(const internal::Qcqp& q, const Eigen::VectorXd& z) {
+  const double tol = 1e-8 * std::max(1.0, z.squaredNorm());
+  for (std::size_t k = 0; k < q.eq.size(); ++k) {
+    if (std::abs(q.eq[k].Quadratic(z) - q.eq_rhs[k]) > tol) return false;
+  }
+  for (std::size_t j = 0; j < q.geq.size(); ++j) {
+    if (q.geq[j].Quadratic(z) < q.geq_rhs[j] - tol) return false;
+  }
+  if (q.V.cols() > 0) {
+    const Eigen::VectorXd w = q.V.transpose() * z;
+    if ((q.V * w - z).norm() > 1e-8 * std::max(1.0, z.norm())) return false;
+  }
+  return true;
+}
+
 // Which parts of SolveOne run: the candidate's dual certificate, the full interior-point
 // solve, or both (fast path first).
 enum class Stage { kFastPath, kFullSolve, kBoth };
@@ -229,9 +247,36 @@ Attempt SolveOne(const TriangulationProblem& problem, const ScaledScene& s, Rela
     if (mb.valid) bound = std::max(bound, mb.bound);
   }
   if (std::isfinite(bound)) a.bound = std::max(a.bound, std::min(bound * s.px2_per_unit, cap));
-  a.certified = rank_one && CostMatchesBound(a.cost, a.bound, options);
+  // The interior-point solution lies in the relative interior of the optimal face, so it has
+  // rank > 1 whenever the optimum is not unique (e.g. ties between inlier sets).  A rank-one
+  // optimum is then exhibited directly: the recovered point's lift, feasible and attaining the
+  // (uncapped) relaxation bound.
+  bool lift_optimal = false;
+  Eigen::VectorXd lift_w;
+  if (!rank_one && std::isfinite(a.cost) && std::isfinite(bound)) {
+    const Eigen::VectorXd z = internal::LiftPoint(s, r, a.X, LiftInliers(problem, a.X));
+    lift_optimal = LiftFeasible(q, z) &&
+                   CostMatchesBound(q.cost.Quadratic(z) * s.px2_per_unit,
+                                    bound * s.px2_per_unit, options);
+    if (lift_optimal) lift_w = reduce(z);
+  }
+  a.certified = (rank_one || lift_optimal) && CostMatchesBound(a.cost, a.bound, options);
+  std::string ipm_rank;
+  if (a.certified && !rank_one) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.1e",
+                  a.eigenvalues.size() >= 2 && a.eigenvalues[0] > 0
+                      ? a.eigenvalues[1] / a.eigenvalues[0]
+                      : 0.0);
+    ipm_rank = buf;
+    a.eigenvalues = {lift_w.squaredNorm(), 0.0};
+  }
   if (!a.solver_ok && !std::isfinite(a.bound)) {
     a.message = std::string("SDP solver: ") + sdp::ToString(sol.status) + " " + sol.message;
+  } else if (a.certified && !rank_one) {
+    a.message = "certified: the recovered point's lift is a rank-one optimum of the relaxation "
+                "(feasible, attains the bound; the interior-point solution has lambda2/lambda1 " +
+                ipm_rank + ": the optimum is not unique)";
   } else if (a.certified) {
     a.message = "certified: rank-one relaxed solution, cost equals the bound";
   } else if (!rank_one) {

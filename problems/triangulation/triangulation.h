@@ -17,7 +17,9 @@
 // TLS cost of the recovered, refined point equals the relaxation's lower bound to cost_rel_tol.
 // Otherwise the point comes from rounding and `certified` is false, with the bound and gap.
 // "Rank one" is also met when the relaxation's optimum is exhibited as the rank-one lift of the
-// point (dual certificate: KKT multipliers with a PSD slack).  The bound is always a verified
+// point (dual certificate: KKT multipliers with a PSD slack; or, after a full solve whose
+// interior-point solution has rank > 1 because the optimum is not unique, the lift checked
+// feasible and attaining the bound); `eigenvalues` are then the lift's.  The bound is always a verified
 // one (multipliers whose slack matrix is checked PSD, with a rigorous eigenvalue correction).
 // T and TF are the non-robust relaxations: with them `cost`, `lower_bound` and `inliers` refer
 // to the plain least-squares reprojection error over all views.

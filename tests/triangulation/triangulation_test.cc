@@ -184,3 +184,27 @@ TEST(Triangulate, RejectsBadInput) {
 
 }  // namespace
 }  // namespace certigeo::triangulation
+
+namespace certigeo::triangulation {
+namespace {
+
+// RTF solved by the interior-point method (no fast path) on a track whose relaxation optimum
+// is not unique: the solver's solution has rank > 1 (lambda2/lambda1 ~ 2e-5, above rank_tol),
+// yet the recovered point's lift is feasible and attains the bound, which certifies it.  The
+// cost must agree with the independent inlier-set route (auto).
+TEST(Triangulate, NonUniqueRelaxationOptimumIsCertifiedByThePointsLift) {
+  SyntheticTrack tr = MakeSyntheticTrack(4, 2, 1.0, 5024);
+  const TriangulationResult rtf = SolveWith(tr.problem, Relaxation::RTF, /*fast=*/false);
+  ASSERT_TRUE(rtf.certified) << rtf.message;
+  EXPECT_NE(rtf.message.find("lift"), std::string::npos) << rtf.message;
+  ASSERT_EQ(rtf.eigenvalues.size(), 2u);  // the lift's: rank one
+  EXPECT_EQ(rtf.eigenvalues[1], 0.0);
+  EXPECT_NEAR(rtf.cost, rtf.lower_bound, 1e-5 * std::max(rtf.cost, 1.0));
+  const TriangulationResult reference = SolveWith(tr.problem, Relaxation::Auto);
+  ASSERT_TRUE(reference.certified) << reference.message;
+  EXPECT_NEAR(rtf.cost, reference.cost, 2e-5 * std::max(rtf.cost, 1.0));
+  EXPECT_EQ(rtf.inliers, reference.inliers);
+}
+
+}  // namespace
+}  // namespace certigeo::triangulation

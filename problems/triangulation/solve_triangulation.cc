@@ -308,8 +308,57 @@ Attempt InlierSetAttempt(const TriangulationProblem& problem, const SolveOptions
   Attempt a;
   a.X = X0;
   a.cost = TlsCost(problem, X0, nullptr);
-  // A subset's optimum may beat the candidate; then the route restarts once from it.
-  for (int pass = 0; pass < 2; ++pass) {
+  SolveOptions sub_options = options;
+  int solves = 0, set_solves = 0;  // every relaxation solve; those on sets of > 2 views
+  bool all_dual = true, used_tf = false;
+  // The least-squares bound of the views in `in` (T, then TF when T's bound is short of
+  // `need`); its optimum in *point.  0 (valid) when the views fail validation.
+  auto bound_views = [&](const std::vector<bool>& in, double need, Eigen::Vector3d* point,
+                         std::vector<double>* eigenvalues) -> double {
+    TriangulationProblem sub;
+    for (int i = 0; i < n; ++i) {
+      if (!in[i]) continue;
+      sub.cameras.push_back(problem.cameras[i]);
+      sub.observations.push_back(problem.observations[i]);
+      sub.threshold_px.push_back(problem.threshold_px[i]);
+    }
+    if (sub.size() < 2 || !sub.Validate(nullptr)) return 0.0;
+    if (options.time_limit_s > 0) {
+      sub_options.time_limit_s = std::max(1e-3, options.time_limit_s - Seconds(t0));
+    }
+    sub.relaxation = Relaxation::T;
+    TriangulationResult rs = Triangulate(sub, sub_options);
+    ++solves;
+    if (!rs.certified && !(rs.lower_bound >= need)) {
+      sub.relaxation = Relaxation::TF;
+      const TriangulationResult tf = Triangulate(sub, sub_options);
+      ++solves;
+      used_tf = true;
+      if (tf.lower_bound > rs.lower_bound || tf.certified) rs = tf;
+    }
+    all_dual = all_dual && rs.dual_certificate;
+    *point = rs.point;
+    if (eigenvalues) *eigenvalues = rs.eigenvalues;
+    return std::isfinite(rs.lower_bound) ? std::max(0.0, rs.lower_bound) : 0.0;
+  };
+  // Two-view bounds, computed when first needed: L2*(S) >= L2*(pair) for every pair in S, which
+  // settles every set holding a view that no pair with the others explains, without a solve.
+  std::vector<double> pair_lb(static_cast<std::size_t>(n) * n,
+                              std::numeric_limits<double>::quiet_NaN());
+  auto pair_bound = [&](int i, int j) {
+    double& v = pair_lb[static_cast<std::size_t>(i) * n + j];
+    if (std::isnan(v)) {
+      std::vector<bool> in(n, false);
+      in[i] = in[j] = true;
+      Eigen::Vector3d unused;
+      v = bound_views(in, std::numeric_limits<double>::infinity(), &unused, nullptr);
+    }
+    return v;
+  };
+
+  // A subset's optimum may beat the candidate; then the route restarts from it (each restart
+  // lowers the cost; a few suffice).
+  for (int pass = 0; pass < 5; ++pass) {
     int K = 0;
     double floor_K = 0.0;
     while (K < n && floor_K < a.cost) floor_K += sorted_c[K++];
@@ -325,12 +374,10 @@ Attempt InlierSetAttempt(const TriangulationProblem& problem, const SolveOptions
       return a;
     }
     const double tol = 0.5 * options.cost_rel_tol * std::max(a.cost, 1.0);
-    SolveOptions sub_options = options;
-    sub_options.refine = true;
+    const double tol_full = options.cost_rel_tol * std::max(a.cost, 1.0);
     double bound = floor_K;
-    bool complete = true, better = false, all_dual = true, used_tf = false;
+    bool complete = true, better = false;
     std::vector<int> outliers;  // current combination, ascending
-    int solves = 0;
     std::vector<double> binding_eigenvalues;
     // Every outlier set of size k < K, in lexicographic order.
     for (int k = 0; k < K && complete && !better; ++k) {
@@ -338,44 +385,34 @@ Attempt InlierSetAttempt(const TriangulationProblem& problem, const SolveOptions
       for (int j = 0; j < k; ++j) outliers[j] = j;
       while (true) {
         double base = 0.0;
-        std::vector<bool> out(n, false);
+        std::vector<bool> in(n, true);
         for (int j : outliers) {
           base += c[j];
-          out[j] = true;
+          in[j] = false;
         }
         double lb = 0.0;
+        const double need = a.cost - base - tol_full;  // what this set's bound must reach
         if (a.cost - base > tol && n - k >= 2) {
-          TriangulationProblem sub;
-          for (int i = 0; i < n; ++i) {
-            if (out[i]) continue;
-            sub.cameras.push_back(problem.cameras[i]);
-            sub.observations.push_back(problem.observations[i]);
-            sub.threshold_px.push_back(problem.threshold_px[i]);
+          if (K >= 2) {  // the pairs first (with K = 1 the one set is solved directly)
+            for (int i = 0; i < n && lb < need; ++i) {
+              for (int j = i + 1; j < n && lb < need && in[i]; ++j) {
+                if (in[j]) lb = std::max(lb, pair_bound(i, j));
+              }
+            }
           }
-          // A subset that fails validation (coincident centres) keeps LB = 0, still valid.
-          if (sub.Validate(nullptr)) {
-            if (options.time_limit_s > 0) {
-              sub_options.time_limit_s = std::max(1e-3, options.time_limit_s - Seconds(t0));
+          if (lb < need) {
+            if (set_solves++ >= options.max_inlier_set_solves) {
+              complete = false;
+              a.message = "inlier-set route: more than max_inlier_set_solves relaxations needed";
+              break;
             }
-            sub.relaxation = Relaxation::T;
-            TriangulationResult rs = Triangulate(sub, sub_options);
-            ++solves;
-            // Only a bound below what this set must cost needs the (larger) TF relaxation;
-            // sets holding an outlier view usually clear it by far with T's bound alone.
-            const double need = a.cost - base - options.cost_rel_tol * std::max(a.cost, 1.0);
-            if (!rs.certified && !(rs.lower_bound >= need)) {
-              sub.relaxation = Relaxation::TF;
-              const TriangulationResult tf = Triangulate(sub, sub_options);
-              ++solves;
-              used_tf = true;
-              if (tf.lower_bound > rs.lower_bound || tf.certified) rs = tf;
-            }
-            if (std::isfinite(rs.lower_bound)) lb = std::max(0.0, rs.lower_bound);
-            all_dual = all_dual && rs.dual_certificate;
-            if (k == 0 || base + lb < bound) binding_eigenvalues = rs.eigenvalues;
-            const double moved = TlsCost(problem, rs.point, nullptr);
+            Eigen::Vector3d point;
+            std::vector<double> ev;
+            lb = std::max(lb, bound_views(in, need, &point, &ev));
+            if (k == 0 || base + lb < bound) binding_eigenvalues = ev;
+            const double moved = TlsCost(problem, point, nullptr);
             if (moved < a.cost - tol) {
-              a.X = rs.point;
+              a.X = point;
               a.cost = moved;
               better = true;
               break;
@@ -384,7 +421,7 @@ Attempt InlierSetAttempt(const TriangulationProblem& problem, const SolveOptions
         }
         bound = std::min(bound, base + lb);
         // Past this the minimum can no longer reach the cost: the route cannot certify.
-        if (bound < a.cost - options.cost_rel_tol * std::max(a.cost, 1.0)) {
+        if (bound < a.cost - tol_full) {
           complete = false;
           break;
         }
@@ -408,16 +445,16 @@ Attempt InlierSetAttempt(const TriangulationProblem& problem, const SolveOptions
     a.eigenvalues = binding_eigenvalues;
     a.used_tf = used_tf;
     const std::string relax = used_tf ? "T/TF" : "T";
-    if (!a.certified) {
-      a.message = "inlier-set route: the bound does not reach the cost";
-    } else if (K <= 1) {
+    if (a.certified && K <= 1) {
       a.message = "certified: every view an inlier below the smallest truncation, and the "
                   "non-robust " + relax + " relaxation's bound equals the cost";
-    } else {
+    } else if (a.certified) {
       a.message = "certified by the inlier-set route: every outlier set of at most " +
                   std::to_string(K - 1) + " views bounded by the non-robust " + relax +
-                  " relaxation on its inliers (" + std::to_string(solves) +
-                  " solves); the minimum equals the cost";
+                  " relaxation on its inliers or on a pair of them (" +
+                  std::to_string(solves) + " solves); the minimum equals the cost";
+    } else if (a.message.empty()) {
+      a.message = "inlier-set route: the bound does not reach the cost";
     }
     return a;
   }

@@ -77,10 +77,13 @@ struct SolveOptions {
   int max_sdp_constraints = 6000;
   /// auto's inlier-set route (after RT's fast path): a point with outlier views O and inliers S
   /// costs sum_O c_i + (least squares on S), so enumerating the outlier sets small enough to
-  /// beat the candidate, each bounded by the non-robust T (else TF) relaxation on its inliers,
-  /// bounds the TLS optimum.  Tried when at most this many sets need a bound (1 when every view
-  /// is an inlier below the smallest truncation); 0 disables the route.
-  int max_inlier_sets = 64;
+  /// beat the candidate, each bounded by the non-robust T (else TF) relaxation on its inliers
+  /// or on a pair of them, bounds the TLS optimum.  Tried when at most this many sets need a
+  /// bound (1 when every view is an inlier below the smallest truncation); 0 disables the route.
+  int max_inlier_sets = 4096;
+  /// The route gives up (and RT/RTF's full solves decide) past this many relaxation solves on
+  /// inlier sets; the two-view bounds that settle most sets are not counted against it.
+  int max_inlier_set_solves = 256;
   /// Relative gap at which the full interior-point solve stops.  The certificate never relies
   /// on it (the bound is re-derived from y; certifying needs rank one and cost = bound to
   /// cost_rel_tol), and RTF solves often stall just above 1e-8.  Measured: 1e-7 certifies the

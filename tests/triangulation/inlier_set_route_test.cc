@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -115,6 +116,44 @@ TEST(InlierSetRoute, DisabledByZeroAndSkippedWhenTooManySetsAreNeeded) {
   EXPECT_NE(skipped.relaxation_used, Relaxation::T) << skipped.message;
   const TriangulationResult reference = SolveAuto(tight, 0);
   ExpectConsistent(skipped, reference, "0.5 px");
+}
+
+}  // namespace
+}  // namespace certigeo::triangulation
+
+namespace certigeo::triangulation {
+namespace {
+
+// Real outlier-heavy tracks (8-11 views, 2-5 outliers): the route certifies them, and no
+// inlier set's own least-squares optimum (each of the 2^n - n - 1 sets, solved with T) has a
+// lower TLS cost than the certified one, nor than its bound.
+TEST(InlierSetRoute, OutlierHeavyRealTracksAgainstEveryInlierSet) {
+  for (const std::string name : {"fountain_point_1596.json", "fountain_point_1811.json",
+                                 "fountain_point_702.json", "fountain_point_28.json"}) {
+    const TriangulationProblem p = LoadTrack(name);
+    const TriangulationResult route = SolveAuto(p, 4096);
+    ASSERT_TRUE(route.certified) << name << ": " << route.message;
+    EXPECT_NE(route.message.find("inlier-set route"), std::string::npos) << route.message;
+    EXPECT_LT(route.time_s, 2.0) << name;
+    const int n = p.size();
+    double best_other = std::numeric_limits<double>::infinity();
+    for (unsigned mask = 0; mask < (1u << n); ++mask) {
+      if (__builtin_popcount(mask) < 2) continue;
+      TriangulationProblem sub;
+      for (int i = 0; i < n; ++i) {
+        if (!(mask >> i & 1u)) continue;
+        sub.cameras.push_back(p.cameras[i]);
+        sub.observations.push_back(p.observations[i]);
+        sub.threshold_px.push_back(p.threshold_px[i]);
+      }
+      sub.relaxation = Relaxation::T;
+      const TriangulationResult r = Triangulate(sub, SolveOptions{});
+      if (r.status == "invalid_input") continue;
+      best_other = std::min(best_other, TlsCost(p, r.point));
+    }
+    EXPECT_LE(route.cost, best_other + Tol(route.cost)) << name;
+    EXPECT_LE(route.lower_bound, best_other + Tol(best_other)) << name;
+  }
 }
 
 }  // namespace

@@ -76,6 +76,8 @@ PoseGeometry::PoseGeometry(const AbsolutePoseData& data, const CameraCenterBall&
   pair_cos.resize(static_cast<size_t>(n) * n);
   pair_sin.resize(pair_cos.size());
   pair_azimuth.resize(pair_cos.size());
+  pair_azimuth_cos.resize(pair_cos.size());
+  pair_azimuth_sin.resize(pair_cos.size());
   for (int a = 0; a < n; ++a) {
     for (int k = 0; k < n; ++k) {
       const Eigen::Vector3d& f = bearing[k];
@@ -83,6 +85,8 @@ PoseGeometry::PoseGeometry(const AbsolutePoseData& data, const CameraCenterBall&
       pair_cos[a * n + k] = c;
       pair_sin[a * n + k] = std::sqrt(std::max(0.0, 1.0 - c * c));
       pair_azimuth[a * n + k] = std::atan2(basis2[a].dot(f), basis1[a].dot(f));
+      pair_azimuth_cos[a * n + k] = std::cos(pair_azimuth[a * n + k]);
+      pair_azimuth_sin[a * n + k] = std::sin(pair_azimuth[a * n + k]);
     }
   }
 }

@@ -12,18 +12,43 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * M_PI;
 
+// Arc endpoints are kept as "diamond angles": a monotone stand-in for atan2(y, x) on [0, 4)
+// that costs one division.  The stab only needs the endpoints' order, so the per-pair atan2,
+// acos and cos of the bound are replaced by products (arcs are rotated as unit vectors).
+constexpr double kFullTurn = 4.0;
+
+inline double DiamondAngle(double x, double y) {
+  if (y >= 0) return x >= 0 ? y / (x + y) : 1.0 - x / (y - x);
+  return x < 0 ? 2.0 - y / (-x - y) : 3.0 + x / (x - y);
+}
+
+// The inverse, as an angle in radians (only for the stab point).
+double AngleFromDiamond(double p) {
+  double x, y;
+  if (p < 1.0) {
+    x = 1.0 - p, y = p;
+  } else if (p < 2.0) {
+    x = 1.0 - p, y = 2.0 - p;
+  } else if (p < 3.0) {
+    x = p - 3.0, y = 2.0 - p;
+  } else {
+    x = p - 3.0, y = p - 4.0;
+  }
+  return std::atan2(y, x);
+}
+
 struct Event {
-  double angle;
-  int delta;  // weight entering (+) or leaving (-)
+  double angle;  // diamond angle
+  int delta;     // weight entering (+) or leaving (-)
   bool operator<(const Event& o) const {
     return angle < o.angle || (angle == o.angle && delta > o.delta);  // enter before leave
   }
 };
 
-// Maximum total weight of arcs [mid - half, mid + half] (mod 2 pi) with a common point, and
-// that point.  Full circles are counted in `always`.
+// Maximum total weight of arcs with a common point, and that point (diamond angle).  Full
+// circles are counted in `always`.
 int MaxStab(std::vector<Event>& ev, int always, double* where) {
-  // Arcs were split so that every event lies in [0, 2 pi).
+  // Arcs were split so that every event lies in [0, 4).
   std::sort(ev.begin(), ev.end());
   int cur = 0, best = 0;
   *where = 0.0;
@@ -37,19 +62,33 @@ int MaxStab(std::vector<Event>& ev, int always, double* where) {
   return always + best;
 }
 
-void AddArc(double mid, double half, int weight, std::vector<Event>* ev) {
-  double lo = std::fmod(mid - half, kTwoPi);
-  if (lo < 0) lo += kTwoPi;
-  const double hi = lo + 2.0 * half;
-  if (hi < kTwoPi) {
+// The arc of half-width h (cos_h, sin_h; h in (0, pi)) around the unit direction (mx, my).
+void AddArc(double mx, double my, double cos_h, double sin_h, int weight, std::vector<Event>* ev) {
+  const double lo = DiamondAngle(mx * cos_h + my * sin_h, my * cos_h - mx * sin_h);
+  const double hi = DiamondAngle(mx * cos_h - my * sin_h, my * cos_h + mx * sin_h);
+  if (lo <= hi) {
     ev->push_back({lo, weight});
     ev->push_back({hi, -weight});
-  } else {
+  } else {  // through angle 0
     ev->push_back({lo, weight});
-    ev->push_back({kTwoPi, -weight});
+    ev->push_back({kFullTurn, -weight});
     ev->push_back({0.0, weight});
-    ev->push_back({hi - kTwoPi, -weight});
+    ev->push_back({hi, -weight});
   }
+}
+
+// Half-width from its cosine `rhs`, widened for round-off (lowering the cosine by 1e-9 widens
+// the arc by at least 1e-9 rad).  Returns false for an empty arc; *full for the whole circle.
+bool ArcFromCosine(double rhs, double* cos_h, double* sin_h, bool* full) {
+  *full = false;
+  if (rhs > 1.0) return false;
+  *cos_h = rhs - 1e-9;
+  if (*cos_h <= -1.0) {
+    *full = true;
+    return true;
+  }
+  *sin_h = std::sqrt(std::max(0.0, 1.0 - *cos_h * *cos_h));
+  return true;
 }
 
 }  // namespace
@@ -64,12 +103,14 @@ int AnchorBound(const AbsolutePoseData& data, const PoseGeometry& geo, const std
   const double prior_rad = data.max_rotation_deg * M_PI / 180.0;
   const double rc = std::sqrt(3.0) * half * (1.0 + 1e-9);
   std::vector<Eigen::Vector3d> u(m);
-  std::vector<double> e(m);
+  std::vector<double> e(m), cos_e(m), sin_e(m);
   for (int k = 0; k < m; ++k) {
     const Eigen::Vector3d y = data.points[cand[k]] - centre;
     const double d = y.norm();
     u[k] = d > 0 ? Eigen::Vector3d(y / d) : Eigen::Vector3d::UnitZ();
     e[k] = d > rc ? geo.tol_angle[cand[k]] + std::asin(rc / d) + 1e-9 : M_PI;
+    cos_e[k] = std::cos(e[k]);
+    sin_e[k] = std::sin(e[k]);
   }
   // Anchors: the required matches whose direction is well known over the box (min of their
   // bounds: each is an inlier of every solution), else every candidate (max of the bounds: a
@@ -107,12 +148,16 @@ int AnchorBound(const AbsolutePoseData& data, const PoseGeometry& geo, const std
         const double need = 1.0 + 2.0 * std::cos(lim) - 1e-9 - c0;
         const double rho = std::hypot(A, B);
         required_needed += big;
+        double cos_h = 0.0, sin_h = 0.0;
+        bool full = false;
         if (need <= -rho) {
           always += big;
-        } else if (need > rho) {
+        } else if (need > rho || !ArcFromCosine(need / rho, &cos_h, &sin_h, &full)) {
           impossible = true;
+        } else if (full) {
+          always += big;
         } else {
-          AddArc(std::atan2(B, A), std::acos(std::clamp(need / rho, -1.0, 1.0)) + 1e-9, big, &ev);
+          AddArc(A / rho, B / rho, cos_h, sin_h, big, &ev);
         }
       }
     }
@@ -130,28 +175,34 @@ int AnchorBound(const AbsolutePoseData& data, const PoseGeometry& geo, const std
       const double cb = geo.pair_cos[row + cand[k]];
       const double sa = std::sqrt(std::max(0.0, 1.0 - ca * ca));
       const double sb = geo.pair_sin[row + cand[k]];
-      const double ce = std::cos(eps);
+      // cos(e_k + e_a) without a cos per pair.
+      const double ce = cos_e[k] * cos_e[a] - sin_e[k] * sin_e[a];
       // cos(angle) = ca cb + sa sb cos(dphi): the angle is <= eps iff cos(dphi) >= rhs.
-      double halfwidth;
+      double cos_h = 0.0, sin_h = 0.0;
+      bool full = false, nonempty;
       if (sa * sb < 1e-12) {
-        halfwidth = (ca * cb + sa * sb >= ce - 1e-12) ? M_PI : -1.0;
+        nonempty = ca * cb + sa * sb >= ce - 1e-12;
+        full = nonempty;
       } else {
-        const double rhs = (ce - ca * cb) / (sa * sb);
-        halfwidth = rhs <= -1.0 ? M_PI : (rhs > 1.0 ? -1.0 : std::acos(rhs) + 1e-9);
+        nonempty = ArcFromCosine((ce - ca * cb) / (sa * sb), &cos_h, &sin_h, &full);
       }
-      if (halfwidth < 0.0) {
+      if (!nonempty) {
         if (k < num_required) impossible = true;
         // a is an inlier of every solution in min mode: k is not, anywhere in the box.
         if (min_mode && a < num_required && impossible_out) (*impossible_out)[k] = 1;
         continue;
       }
-      if (halfwidth >= M_PI) {
+      if (full) {
         always += weight;
         continue;
       }
-      const double phi_v = std::atan2(b2.dot(v), b1.dot(v));
-      const double phi_f = geo.pair_azimuth[row + cand[k]];
-      AddArc(phi_f - phi_v, halfwidth, weight, &ev);
+      // Arc centre phi_f - phi_v as a unit vector: (cos, sin) of phi_v from v's components.
+      const double vx = b1.dot(v), vy = b2.dot(v);
+      const double vn = std::sqrt(vx * vx + vy * vy);
+      const double cv = vx / vn, sv = vy / vn;
+      const double cf = geo.pair_azimuth_cos[row + cand[k]];
+      const double sf = geo.pair_azimuth_sin[row + cand[k]];
+      AddArc(cf * cv + sf * sv, sf * cv - cf * sv, cos_h, sin_h, weight, &ev);
     }
     int bound = -1;
     double where = 0.0;
@@ -177,7 +228,7 @@ int AnchorBound(const AbsolutePoseData& data, const PoseGeometry& geo, const std
       }
     }
     if (R_best && bound >= 0 && (min_mode || bound > result)) {
-      *R_best = Eigen::AngleAxisd(where, fa).toRotationMatrix() * Ra;
+      *R_best = Eigen::AngleAxisd(AngleFromDiamond(where), fa).toRotationMatrix() * Ra;
     }
     if (min_mode) {
       result = std::min(result, bound);

@@ -189,10 +189,10 @@ std::vector<int> IndependentRows(const std::vector<sdp::SparseBlockMatrix>& A, i
 
 }  // namespace
 
-sdp::ConicProblem ToConic(const Qcqp& q, bool drop_dependent_rows) {
+sdp::ConicProblem ToConic(const Qcqp& q, bool drop_dependent_rows, bool with_cheirality) {
   const SpMat* V = q.V.cols() > 0 ? &q.V : nullptr;
   std::vector<sdp::Cone> cones = {{sdp::ConeKind::PSD, q.reduced_dim()}};
-  const int ng = static_cast<int>(q.geq.size());
+  const int ng = static_cast<int>(q.geq.size()) - (with_cheirality ? 0 : q.num_cheirality);
   if (ng > 0) cones.push_back({sdp::ConeKind::Nonnegative, ng});
   Reducer reduce(V);
   sdp::SparseBlockMatrix C;

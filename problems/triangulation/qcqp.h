@@ -45,6 +45,8 @@ struct Qcqp {
   Eigen::SparseMatrix<double> V;
   /// Equalities of the paper's formulation that the reduction makes redundant (for sizes).
   int num_implied_eq = 0;
+  /// The last num_cheirality entries of geq are the cheirality inequalities (solved RTF form).
+  int num_cheirality = 0;
 
   int reduced_dim() const { return V.cols() > 0 ? static_cast<int>(V.cols()) : dim; }
 };
@@ -54,7 +56,11 @@ struct Qcqp {
 /// -(relaxation optimum).  Constraints that vanish under the reduction are dropped, and (with
 /// `drop_dependent_rows`, which the interior-point solver needs) so are the linearly dependent
 /// rows the reduction leaves in TF/RTF (a sparse rank-revealing QR, ~0.6 s at RTF n = 7).
-sdp::ConicProblem ToConic(const Qcqp& q, bool drop_dependent_rows = true);
+/// `with_cheirality = false` leaves the cheirality inequalities out (a weaker, still valid
+/// relaxation): the dual-certificate search, whose affine projections do not keep inequality
+/// multipliers signed, cannot use them (they are active at every outlier view).
+sdp::ConicProblem ToConic(const Qcqp& q, bool drop_dependent_rows = true,
+                          bool with_cheirality = true);
 
 /// Z = V W V' from block 0 of a conic X (identity without reduction).
 Eigen::MatrixXd LiftedMatrix(const Qcqp& q, const Eigen::MatrixXd& W);

@@ -227,6 +227,24 @@ Qcqp BuildQcqp(const ScaledScene& s, Relaxation r, bool paper_form) {
       q.geq.push_back(std::move(B));
       q.geq_rhs.push_back(0.0);
     }
+    // Cheirality (solved RTF form, beyond the paper): an inlier lies in front of its camera,
+    // theta_i (P_i3 . Xbar) Xbar_4 >= 0 (the third row of P_i gives the depth times Xbar_4;
+    // the product is invariant under Xbar -> -Xbar).  The TLS criterion here counts a view
+    // behind its camera as an outlier, and without this the relaxation's optimum can be a
+    // point behind an inlier camera that projects onto the observations (measured: most of
+    // RTF's non-tight cases in the Sec. 6.1 sweep at high noise).
+    if (L.frac && !paper_form) {
+      for (int i = 0; i < s.n; ++i) {
+        SymSparse B;
+        for (int u = 0; u < 4; ++u) {
+          B.AddBilinear(L.idx(L.theta(i), u), L.idx(L.one(), 3), s.P[i](2, u));
+        }
+        B.Merge();
+        q.geq.push_back(std::move(B));
+        q.geq_rhs.push_back(0.0);
+        ++q.num_cheirality;
+      }
+    }
   }
   return q;
 }

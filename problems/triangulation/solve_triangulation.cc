@@ -170,7 +170,8 @@ Attempt SolveOne(const TriangulationProblem& problem, const ScaledScene& s, Rela
     // The multiplier bound is valid for any y, dependent constraint rows included, so the fast
     // path skips their (for TF/RTF costly, sparse-QR) removal that only the interior-point
     // solver needs.
-    const sdp::ConicProblem conic = internal::ToConic(q, /*drop_dependent_rows=*/false);
+    const sdp::ConicProblem conic =
+        internal::ToConic(q, /*drop_dependent_rows=*/false, /*with_cheirality=*/false);
     // Stop the multiplier search once the bound certifies (half the tolerance, for margin).
     const double target =
         (a.cost - 0.5 * options.cost_rel_tol * std::max(a.cost, 1.0)) / s.px2_per_unit;

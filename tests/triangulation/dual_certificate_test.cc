@@ -87,7 +87,10 @@ TEST(DualCertificate, MultiplierSearchCertifiesWithoutTheSdp) {
     const Eigen::VectorXd w =
         q.V.cols() > 0 ? Eigen::VectorXd(Eigen::MatrixXd(q.V).transpose() * z) : z;
     const double cost = q.cost.Quadratic(z);
-    const sdp::ConicProblem with_dependent = internal::ToConic(q, /*drop_dependent_rows=*/false);
+    // As the solver's fast path: dependent rows kept, RTF's cheirality inequalities left out
+    // (a weaker relaxation, so its bound stays below the full SDP's value checked below).
+    const sdp::ConicProblem with_dependent =
+        internal::ToConic(q, /*drop_dependent_rows=*/false, /*with_cheirality=*/false);
     const internal::MultiplierBound least_norm =
         internal::CertifyCandidate(with_dependent, w, nullptr, 100.0, 0);
     const internal::MultiplierBound searched =

@@ -47,5 +47,30 @@ TEST(RelaxationSizes, MatchTable1) {
   }
 }
 
+// RTF's cheirality inequalities (solved form only): one per view, satisfied by the lift of a
+// point in front of its inlier cameras, violated for a view the point is behind while that view
+// is counted an inlier, and inactive (0) for an outlier view.
+TEST(RelaxationSizes, RtfCheiralityInequalities) {
+  const int n = 4;
+  const SyntheticTrack tr = MakeSyntheticTrack(n, 0, 1.0, 5);
+  const internal::ScaledScene s = internal::MakeScaledScene(tr.problem);
+  const internal::Qcqp paper = internal::BuildQcqp(s, Relaxation::RTF, /*paper_form=*/true);
+  const internal::Qcqp solved = internal::BuildQcqp(s, Relaxation::RTF, /*paper_form=*/false);
+  EXPECT_EQ(paper.num_cheirality, 0);
+  ASSERT_EQ(solved.num_cheirality, n);
+  const int first = static_cast<int>(solved.geq.size()) - n;
+  auto value = [&](const Eigen::VectorXd& z, int view) {
+    return solved.geq[first + view].Quadratic(z) - solved.geq_rhs[first + view];
+  };
+  const Eigen::VectorXd front = internal::LiftPoint(s, Relaxation::RTF, tr.truth, {0, 1, 2, 3});
+  for (int i = 0; i < n; ++i) EXPECT_GT(value(front, i), 0.0) << i;
+  // Behind camera 0: mirror the truth through camera 0's centre.
+  const Eigen::Vector3d c0 = -tr.problem.cameras[0].R.transpose() * tr.problem.cameras[0].t;
+  const Eigen::Vector3d behind = 2.0 * c0 - tr.truth;
+  ASSERT_LT((tr.problem.cameras[0].R * behind + tr.problem.cameras[0].t).z(), 0.0);
+  EXPECT_LT(value(internal::LiftPoint(s, Relaxation::RTF, behind, {0, 1, 2, 3}), 0), 0.0);
+  EXPECT_EQ(value(internal::LiftPoint(s, Relaxation::RTF, behind, {1, 2, 3}), 0), 0.0);
+}
+
 }  // namespace
 }  // namespace certigeo::triangulation

@@ -95,6 +95,35 @@ TEST(CliTriangulateModel, JsonlReportAndRoundTrip) {
   fs::remove_all(out);
 }
 
+// --track selects points by id, --export-problems writes them as `certigeo solve` files, and
+// solving such a file alone gives the same answer as the model run.
+TEST(CliTriangulateModel, SelectedTracksExportAndResolveAlone) {
+  const fs::path out = TempDir("export");
+  const fs::path problems = out / "problems";
+  const CliOut r = RunCli("triangulate-model --model " + kModel + " --out " + out.string() +
+                          " --track 4 --track 10 --export-problems " + problems.string() +
+                          " --jsonl --quiet --json");
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["tracks"], 2);
+  const std::vector<std::string> rows = Lines(out / "report.jsonl");
+  ASSERT_EQ(rows.size(), 2u);
+  for (const std::string& row : rows) {
+    const nlohmann::json j = nlohmann::json::parse(row);
+    const std::string id = std::to_string(j["point3D_id"].get<int>());
+    const fs::path file = problems / ("point_" + id + ".json");
+    ASSERT_TRUE(fs::exists(file)) << file;
+    const CliOut solved = RunCli("solve " + file.string() + " --json");
+    ASSERT_NE(solved.exit_code, 2) << solved.out;
+    const nlohmann::json a = nlohmann::json::parse(solved.out);
+    EXPECT_EQ(a["certified"], j["certified"]) << id;
+    EXPECT_NEAR(a["cost"].get<double>(), j["cost"].get<double>(),
+                1e-6 * std::max(1.0, j["cost"].get<double>()))
+        << id;
+  }
+  EXPECT_EQ(RunCli("triangulate-model --model " + kModel + " --track 999999 --quiet").exit_code, 2);
+  fs::remove_all(out);
+}
+
 TEST(CliTriangulateModel, BadInputExitsTwo) {
   EXPECT_EQ(RunCli("triangulate-model --model /nonexistent/model --quiet").exit_code, 2);
   EXPECT_EQ(RunCli("triangulate-model --model " + kModel + " --relaxation bogus").exit_code, 2);

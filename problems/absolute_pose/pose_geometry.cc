@@ -64,6 +64,8 @@ PoseGeometry::PoseGeometry(const AbsolutePoseData& data, const CameraCenterBall&
     // the angle to a + d is at most asin(|d| / |a|).
     const double ratio = data.epsilon * stretch / ray.norm();
     tol_angle.push_back(ratio >= 1.0 ? M_PI : std::asin(ratio) * (1.0 + 1e-9) + 1e-12);
+    tol_cos.push_back(std::cos(tol_angle.back()));
+    tol_sin.push_back(std::sin(tol_angle.back()));
     const double an = Eigen::JacobiSVD<Eigen::Matrix<double, 2, 3>>(A.back()).singularValues()[0];
     a_norm.push_back(an);
     dist_max.push_back((data.points[i] - dom.center).norm() + dom.radius);

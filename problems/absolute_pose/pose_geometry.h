@@ -39,6 +39,7 @@ struct PoseGeometry {
   std::vector<Eigen::Vector3d> bearing;        ///< unit K^-1 [u v 1]
   std::vector<double> tol_angle;               ///< bound on the angle between the bearing and
                                                ///< that of any pixel within epsilon
+  std::vector<double> tol_cos, tol_sin;        ///< cos, sin of tol_angle (no trig per box)
   std::vector<double> dist_max;                ///< D_i = ||X_i - c0|| + r
   std::vector<double> big_m;                   ///< M_i = (||A_i|| + eps) D_i
   std::vector<double> a_norm;                  ///< ||A_i||_2

@@ -108,9 +108,20 @@ int AnchorBound(const AbsolutePoseData& data, const PoseGeometry& geo, const std
     const Eigen::Vector3d y = data.points[cand[k]] - centre;
     const double d = y.norm();
     u[k] = d > 0 ? Eigen::Vector3d(y / d) : Eigen::Vector3d::UnitZ();
-    e[k] = d > rc ? geo.tol_angle[cand[k]] + std::asin(rc / d) + 1e-9 : M_PI;
-    cos_e[k] = std::cos(e[k]);
-    sin_e[k] = std::sin(e[k]);
+    if (d > rc) {
+      // e = tol + asin(x) + 1e-9, x = rc/d; its cosine and sine by the angle-sum formulas (and
+      // the 1e-9 to first order, far below that margin itself), without a cos/sin per box.
+      const double x = rc / d, cx = std::sqrt(std::max(0.0, 1.0 - x * x));
+      const double tc = geo.tol_cos[cand[k]], ts = geo.tol_sin[cand[k]];
+      e[k] = geo.tol_angle[cand[k]] + std::asin(x) + 1e-9;
+      const double c0 = tc * cx - ts * x, s0 = ts * cx + tc * x;
+      cos_e[k] = c0 - 1e-9 * s0;
+      sin_e[k] = s0 + 1e-9 * c0;
+    } else {
+      e[k] = M_PI;
+      cos_e[k] = -1.0;
+      sin_e[k] = 0.0;
+    }
   }
   // Anchors: the required matches whose direction is well known over the box (min of their
   // bounds: each is an inlier of every solution), else every candidate (max of the bounds: a

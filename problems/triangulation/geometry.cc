@@ -78,6 +78,18 @@ Eigen::Vector2d ProjectScaled(const ScaledScene& s, int i, const Eigen::Vector3d
   return u.head<2>() / u.z();
 }
 
+TriangulationProblem ViewSubset(const TriangulationProblem& p, const std::vector<int>& views,
+                                Relaxation r) {
+  TriangulationProblem sub;
+  for (int i : views) {
+    sub.cameras.push_back(p.cameras[i]);
+    sub.observations.push_back(p.observations[i]);
+    sub.threshold_px.push_back(p.threshold_px[i]);
+  }
+  sub.relaxation = r;
+  return sub;
+}
+
 bool DltScaled(const ScaledScene& s, const std::vector<Eigen::Vector2d>& x,
                const std::vector<int>& views, Eigen::Vector3d* X) {
   if (views.size() < 2) return false;

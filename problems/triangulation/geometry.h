@@ -41,6 +41,10 @@ Eigen::Matrix3d FundamentalMatrix(const ScaledScene& s, int i, int j);
 /// Scaled projection of X in view i (no depth test; used to build feasible lifted points).
 Eigen::Vector2d ProjectScaled(const ScaledScene& s, int i, const Eigen::Vector3d& X);
 
+/// The problem restricted to `views` (in that order), solved with relaxation `r`.
+TriangulationProblem ViewSubset(const TriangulationProblem& p, const std::vector<int>& views,
+                                Relaxation r);
+
 }  // namespace certigeo::triangulation::internal
 
 namespace certigeo::triangulation::internal {

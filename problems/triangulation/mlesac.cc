@@ -11,6 +11,7 @@
 
 #include <Eigen/Dense>
 
+#include "problems/triangulation/geometry.h"
 #include "problems/triangulation/triangulation.h"
 
 namespace certigeo::triangulation {
@@ -84,16 +85,6 @@ Eigen::Vector3d RefineOnViews(const TriangulationProblem& p, const std::vector<i
   return X;
 }
 
-/// The two-view subproblem of views i and j, to be solved with the T relaxation.
-TriangulationProblem PairProblem(const TriangulationProblem& p, int i, int j) {
-  TriangulationProblem pair;
-  pair.cameras = {p.cameras[i], p.cameras[j]};
-  pair.observations = {p.observations[i], p.observations[j]};
-  pair.threshold_px = {p.threshold_px[i], p.threshold_px[j]};
-  pair.relaxation = Relaxation::T;
-  return pair;
-}
-
 std::vector<double> ErrorsPx(const TriangulationProblem& p, const Eigen::Vector3d& X) {
   std::vector<double> errors(p.size());
   for (int i = 0; i < p.size(); ++i) {
@@ -130,7 +121,7 @@ TriangulationResult TriangulateMlesac(const TriangulationProblem& problem,
   int dlt_fallbacks = 0;
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
-      const TriangulationProblem pair = PairProblem(problem, i, j);
+      const TriangulationProblem pair = internal::ViewSubset(problem, {i, j}, Relaxation::T);
       Eigen::Vector3d X;
       const TriangulationResult two = Triangulate(pair, pair_options);
       result.sdp_iterations += two.sdp_iterations;

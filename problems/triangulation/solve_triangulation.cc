@@ -152,10 +152,12 @@ Attempt SolveOne(const TriangulationProblem& problem, const ScaledScene& s, Rela
   auto reduce = [&](const Eigen::VectorXd& z) -> Eigen::VectorXd {
     return q.V.cols() > 0 ? Eigen::VectorXd(Vd.transpose() * z) : z;
   };
+  // The point's lift z (returned), its reduction *w and its relaxation objective *U.
   auto lift_cost = [&](const Eigen::Vector3d& X, Eigen::VectorXd* w, double* U) {
-    const Eigen::VectorXd z = internal::LiftPoint(s, r, X, LiftInliers(problem, X));
+    Eigen::VectorXd z = internal::LiftPoint(s, r, X, LiftInliers(problem, X));
     *U = q.cost.Quadratic(z);
     *w = reduce(z);
+    return z;
   };
 
   // Fast path: the candidate's multipliers from the KKT conditions, no SDP.
@@ -237,10 +239,12 @@ Attempt SolveOne(const TriangulationProblem& problem, const ScaledScene& s, Rela
   // recovered point's KKT conditions (also valid for any y; exact when tight).
   double bound = -std::numeric_limits<double>::infinity();
   if (std::isfinite(sol.cert.safe_upper_bound)) bound = -sol.cert.safe_upper_bound;
+  Eigen::VectorXd lift_z, lift_w;  // the recovered point's lift, kept for the rank-one test
+  double lift_U = 0.0;
   if (std::isfinite(a.cost)) {
-    Eigen::VectorXd w;
-    double U = 0.0;
-    lift_cost(a.X, &w, &U);
+    lift_z = lift_cost(a.X, &lift_w, &lift_U);
+    const Eigen::VectorXd& w = lift_w;
+    const double U = lift_U;
     const double tb = TraceBound(s, U);
     const internal::MultiplierBound plain = internal::BoundFromMultipliers(conic, sol.y, tb, nullptr);
     if (plain.valid) bound = std::max(bound, plain.bound);
@@ -252,15 +256,9 @@ Attempt SolveOne(const TriangulationProblem& problem, const ScaledScene& s, Rela
   // rank > 1 whenever the optimum is not unique (e.g. ties between inlier sets).  A rank-one
   // optimum is then exhibited directly: the recovered point's lift, feasible and attaining the
   // (uncapped) relaxation bound.
-  bool lift_optimal = false;
-  Eigen::VectorXd lift_w;
-  if (!rank_one && std::isfinite(a.cost) && std::isfinite(bound)) {
-    const Eigen::VectorXd z = internal::LiftPoint(s, r, a.X, LiftInliers(problem, a.X));
-    lift_optimal = LiftFeasible(q, z) &&
-                   CostMatchesBound(q.cost.Quadratic(z) * s.px2_per_unit,
-                                    bound * s.px2_per_unit, options);
-    if (lift_optimal) lift_w = reduce(z);
-  }
+  const bool lift_optimal =
+      !rank_one && lift_z.size() > 0 && std::isfinite(bound) && LiftFeasible(q, lift_z) &&
+      CostMatchesBound(lift_U * s.px2_per_unit, bound * s.px2_per_unit, options);
   a.certified = (rank_one || lift_optimal) && CostMatchesBound(a.cost, a.bound, options);
   std::string ipm_rank;
   if (a.certified && !rank_one) {
@@ -316,18 +314,15 @@ Attempt InlierSetAttempt(const TriangulationProblem& problem, const SolveOptions
   // `need`); its optimum in *point.  0 (valid) when the views fail validation.
   auto bound_views = [&](const std::vector<bool>& in, double need, Eigen::Vector3d* point,
                          std::vector<double>* eigenvalues) -> double {
-    TriangulationProblem sub;
+    std::vector<int> views;
     for (int i = 0; i < n; ++i) {
-      if (!in[i]) continue;
-      sub.cameras.push_back(problem.cameras[i]);
-      sub.observations.push_back(problem.observations[i]);
-      sub.threshold_px.push_back(problem.threshold_px[i]);
+      if (in[i]) views.push_back(i);
     }
+    TriangulationProblem sub = internal::ViewSubset(problem, views, Relaxation::T);
     if (sub.size() < 2 || !sub.Validate(nullptr)) return 0.0;
     if (options.time_limit_s > 0) {
       sub_options.time_limit_s = std::max(1e-3, options.time_limit_s - Seconds(t0));
     }
-    sub.relaxation = Relaxation::T;
     TriangulationResult rs = Triangulate(sub, sub_options);
     ++solves;
     if (!rs.certified && !(rs.lower_bound >= need)) {

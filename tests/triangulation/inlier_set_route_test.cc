@@ -6,10 +6,12 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "problems/triangulation/geometry.h"
 #include "problems/triangulation/triangulation.h"
 #include "problems/triangulation/triangulation_json.h"
 #include "tests/triangulation/scene_util.h"
@@ -139,15 +141,12 @@ TEST(InlierSetRoute, OutlierHeavyRealTracksAgainstEveryInlierSet) {
     double best_other = std::numeric_limits<double>::infinity();
     for (unsigned mask = 0; mask < (1u << n); ++mask) {
       if (__builtin_popcount(mask) < 2) continue;
-      TriangulationProblem sub;
+      std::vector<int> views;
       for (int i = 0; i < n; ++i) {
-        if (!(mask >> i & 1u)) continue;
-        sub.cameras.push_back(p.cameras[i]);
-        sub.observations.push_back(p.observations[i]);
-        sub.threshold_px.push_back(p.threshold_px[i]);
+        if (mask >> i & 1u) views.push_back(i);
       }
-      sub.relaxation = Relaxation::T;
-      const TriangulationResult r = Triangulate(sub, SolveOptions{});
+      const TriangulationResult r =
+          Triangulate(internal::ViewSubset(p, views, Relaxation::T), SolveOptions{});
       if (r.status == "invalid_input") continue;
       best_other = std::min(best_other, TlsCost(p, r.point));
     }

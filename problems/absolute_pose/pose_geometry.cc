@@ -77,7 +77,6 @@ PoseGeometry::PoseGeometry(const AbsolutePoseData& data, const CameraCenterBall&
   }
   pair_cos.resize(static_cast<size_t>(n) * n);
   pair_sin.resize(pair_cos.size());
-  pair_azimuth.resize(pair_cos.size());
   pair_azimuth_cos.resize(pair_cos.size());
   pair_azimuth_sin.resize(pair_cos.size());
   for (int a = 0; a < n; ++a) {
@@ -86,9 +85,9 @@ PoseGeometry::PoseGeometry(const AbsolutePoseData& data, const CameraCenterBall&
       const double c = std::clamp(bearing[a].dot(f), -1.0, 1.0);
       pair_cos[a * n + k] = c;
       pair_sin[a * n + k] = std::sqrt(std::max(0.0, 1.0 - c * c));
-      pair_azimuth[a * n + k] = std::atan2(basis2[a].dot(f), basis1[a].dot(f));
-      pair_azimuth_cos[a * n + k] = std::cos(pair_azimuth[a * n + k]);
-      pair_azimuth_sin[a * n + k] = std::sin(pair_azimuth[a * n + k]);
+      const double azimuth = std::atan2(basis2[a].dot(f), basis1[a].dot(f));
+      pair_azimuth_cos[a * n + k] = std::cos(azimuth);
+      pair_azimuth_sin[a * n + k] = std::sin(azimuth);
     }
   }
 }

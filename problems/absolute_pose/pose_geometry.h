@@ -47,8 +47,8 @@ struct PoseGeometry {
   /// a * n + k: cos and sin of f_k's polar angle about f_a and its azimuth in that basis
   /// (used by the anchor bound, pose_space_bound.h).
   std::vector<Eigen::Vector3d> basis1, basis2;
-  std::vector<double> pair_cos, pair_sin, pair_azimuth;
-  std::vector<double> pair_azimuth_cos, pair_azimuth_sin;  ///< of pair_azimuth (no trig per box)
+  std::vector<double> pair_cos, pair_sin;
+  std::vector<double> pair_azimuth_cos, pair_azimuth_sin;  ///< (no trig per box)
 
   PoseGeometry(const AbsolutePoseData& data, const CameraCenterBall& domain);
 };

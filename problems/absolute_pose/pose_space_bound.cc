@@ -10,8 +10,6 @@ namespace certigeo::absolute_pose {
 
 namespace {
 
-constexpr double kTwoPi = 2.0 * M_PI;
-
 // Arc endpoints are kept as "diamond angles": a monotone stand-in for atan2(y, x) on [0, 4)
 // that costs one division.  The stab only needs the endpoints' order, so the per-pair atan2,
 // acos and cos of the bound are replaced by products (arcs are rotated as unit vectors).

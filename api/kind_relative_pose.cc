@@ -11,12 +11,12 @@ SolveResponse SolveRelativePoseKind(const nlohmann::json& problem, const SolveRe
   relative_pose::RelativePoseData data;
   std::string why;
   if (!relative_pose::ParseRelativePoseJson(problem, &data, &why)) return Rejected(why);
-  // Its certificate comes from the rotation-space search, not an SDP: the SDP options of the
+  // Its certificate comes from the epipole search, not an SDP: the SDP options of the
   // other consensus kinds have no meaning here.
   if (request.no_lmi || request.formulation != "per_point" || !request.export_sdpa.empty()) {
     return Rejected(
         "relative_pose does not support --no-lmi, --formulation or --export-sdpa (its bound is "
-        "the rotation-space search, not an SDP)");
+        "a branch and bound over the epipoles, not an SDP)");
   }
   relative_pose::SolveOptions options;
   options.time_limit_s = request.time_limit_s;

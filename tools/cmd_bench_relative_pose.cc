@@ -31,6 +31,7 @@ struct RelBenchArgs {
   std::string plot;                              // SVG: median time vs N
   std::vector<int> sweep_ns = {8, 12, 20};       // --grid sweep
   std::vector<double> sweep_ratios = {0.1, 0.3};
+  bool rotation_search = false;  // the earlier search (over rotations), for comparison
 };
 
 struct Cell {
@@ -86,6 +87,7 @@ int Run(const RelBenchArgs& args) {
       o.time_limit_s = args.time_limit;
       o.num_threads = args.threads;
       o.seed = static_cast<std::uint64_t>(trial);
+      o.rotation_search = args.rotation_search;
       const relative_pose::SolveResult s = relative_pose::SolveRelativePose(scene.data, o);
       r.time.push_back(s.time_s);
       r.nodes.push_back(static_cast<double>(s.nodes));
@@ -107,7 +109,8 @@ int Run(const RelBenchArgs& args) {
   md << "# certigeo bench relative-pose\n\n"
      << "Synthetic scenes (MakeSyntheticScene: 640x480, f = 800, noise 0.5 px, epsilon = 0.004), "
      << args.trials << " trials per cell, time limit " << args.time_limit << " s, threads "
-     << args.threads << ".\n\n"
+     << args.threads << ", search over "
+     << (args.rotation_search ? "rotations (--rotation-search)" : "epipoles (default)") << ".\n\n"
      << "| N | outliers | median time (s) | max time (s) | median nodes | certified | ours > RANSAC "
         "| ours < RANSAC |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : results) {
@@ -155,6 +158,8 @@ void RegisterBenchRelativePoseCommand(CLI::App* bench, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--out", args->out, "also write the Markdown report to this file");
   cmd->add_flag("--json", args->json, "print JSON (per-trial data) instead of Markdown");
+  cmd->add_flag("--rotation-search", args->rotation_search,
+                "search over rotations (the earlier, slower method) instead of the epipoles");
   cmd->add_option("--time-limit", args->time_limit, "per-solve time limit (s)")
       ->capture_default_str();
   cmd->add_option("--threads", args->threads, "search threads (0 = all cores)")

@@ -16,7 +16,7 @@ void PrintHuman(const nlohmann::json& j) {
             << " (proven maximum " << j["upper_bound"] << ")\n"
             << "model         t " << j["model"]["t"] << "\n"
             << "              R " << j["model"]["R"] << "\n"
-            << "search        " << j["nodes"] << " rotation cubes, RANSAC " << j["ransac_inliers"]
+            << "search        " << j["nodes"] << " search cells, RANSAC " << j["ransac_inliers"]
             << " inliers, " << j["time_s"] << " s\n";
   if (!j["message"].get<std::string>().empty()) {
     std::cout << "message       " << j["message"].get<std::string>() << "\n";

@@ -4,6 +4,7 @@ add_library(certigeo_relative_pose
   geometry.cc
   sphere_consensus.cc
   rotation_search.cc
+  epipole_search.cc
   incumbent_search.cc
   refinement.cc
   relaxation.cc

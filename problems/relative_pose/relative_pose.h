@@ -5,7 +5,9 @@
 // X2 = R X1 + t, |t| = 1, E = [t]x R, match i is an inlier iff |f2_i' E f1_i| <= epsilon.
 // E is relaxed with the essential-matrix LMI 2 I4 + L(E) >= 0 (Eq. 26/27) plus the
 // normalization the formulation needs; (R, t) is recovered from E with the cheirality check
-// (the decomposition with the most points in front of both cameras).
+// (the decomposition with the most points in front of both cameras).  The relaxation gives the
+// root bound; the proof comes from a branch and bound over the two epipoles whose remaining
+// degree of freedom is solved exactly per cell (epipole_search.h).
 //
 // This header is the module's public API (the CLI, `certigeo compare` and the Python bindings
 // use only what is declared here).
@@ -57,6 +59,9 @@ struct SolveOptions {
   bool use_lmi = true;         ///< essential LMI (false: the paper's no-LMI baseline)
   bool faithful = false;       ///< the paper's big-M formulation with one global M (baseline)
   bool refine = true;          ///< LMI least squares on the inliers, then local refinement
+  /// Branch and bound over rotations (Hartley & Kahl) instead of over the two epipoles
+  /// (epipole_search.h).  Much slower; kept as an independent check of the default search.
+  bool rotation_search = false;
 };
 
 struct SolveResult {

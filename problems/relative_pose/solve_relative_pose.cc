@@ -1,9 +1,10 @@
-// SolveRelativePose (relative_pose.h): RANSAC incumbent, certified rotation-space branch and
-// bound, then refinement on the certified inlier set.
+// SolveRelativePose (relative_pose.h): RANSAC incumbent, certified branch and bound over the
+// epipoles (or, on request, over rotations), then refinement on the certified inlier set.
 #include <algorithm>
 #include <chrono>
 #include <thread>
 
+#include "problems/relative_pose/epipole_search.h"
 #include "problems/relative_pose/geometry.h"
 #include "problems/relative_pose/incumbent_search.h"
 #include "problems/relative_pose/refinement.h"
@@ -36,7 +37,8 @@ SolveResult SolveRelativePose(const RelativePoseData& data, const SolveOptions& 
   res.ransac_inliers = ransac.inliers;
 
   // Root bound from the SDP relaxation in E (relaxation.h); it closes the search on its own
-  // only when the relaxation is tight, otherwise the rotation search carries the proof.
+  // only when the relaxation is tight, otherwise the epipole (or rotation) search carries the
+  // proof.
   RelaxationOptions rel;
   rel.use_lmi = options.use_lmi;
   rel.faithful = options.faithful;
@@ -50,25 +52,49 @@ SolveResult SolveRelativePose(const RelativePoseData& data, const SolveOptions& 
   res.sdp_solves = root.sdp_solves;
   res.sdp_failures = root.sdp_failures;
 
-  RotationSearchOptions ro;
-  ro.max_nodes = options.max_nodes;
-  ro.time_limit_s = options.time_limit_s;
-  ro.num_threads = options.num_threads > 0
-                       ? options.num_threads
-                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  RotationSearchResult search;
+  const int threads = options.num_threads > 0
+                          ? options.num_threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // What the search proved, whichever search ran.
+  struct {
+    bool complete = false, hit_limit = false;
+    int best_count = 0, upper_bound = 0;
+    RelativePoseModel best;
+    std::int64_t nodes = 0;
+  } search;
   if (root.upper_bound <= ransac.inliers) {
     search.complete = true;
     search.best = ransac.model;
     search.best_count = ransac.inliers;
     search.upper_bound = root.upper_bound;
   } else {
+    double left = options.time_limit_s;
     if (options.time_limit_s > 0) {
       const double used =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      ro.time_limit_s = std::max(1e-6, options.time_limit_s - used);
+      left = std::max(1e-6, options.time_limit_s - used);
     }
-    search = SearchRotations(data, ransac.model, ro);
+    const auto take = [&](const auto& r) {
+      search.complete = r.complete;
+      search.hit_limit = r.hit_limit;
+      search.best_count = r.best_count;
+      search.upper_bound = r.upper_bound;
+      search.best = r.best;
+      search.nodes = r.nodes;
+    };
+    if (options.rotation_search) {
+      RotationSearchOptions ro;
+      ro.max_nodes = options.max_nodes;
+      ro.time_limit_s = left;
+      ro.num_threads = threads;
+      take(SearchRotations(data, ransac.model, ro));
+    } else {
+      EpipoleSearchOptions eo;
+      eo.max_nodes = options.max_nodes;
+      eo.time_limit_s = left;
+      eo.num_threads = threads;
+      take(SearchEpipoles(data, ransac.model, eo));
+    }
   }
   res.nodes = search.nodes;
   res.upper_bound = std::min(search.upper_bound, std::max(root.upper_bound, search.best_count));
@@ -96,7 +122,7 @@ SolveResult SolveRelativePose(const RelativePoseData& data, const SolveOptions& 
     res.message = "search stopped before closing the gap";
   } else {
     res.status = "numerical_trouble";
-    res.message = "rotation cubes below the resolution limit could not be resolved";
+    res.message = "search cells below the resolution limit could not be resolved";
   }
   res.upper_bound = std::max(res.upper_bound, res.num_inliers);
   res.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 
 #include "bnb/thread_pool.h"
 #include "problems/relative_pose/geometry.h"
@@ -151,7 +152,9 @@ struct ViewTerms {
         for (const Eigen::Vector3d& q : *corners) {
           p = std::max(p, std::abs(fx[i] * q.x() + fy[i] * q.y() + fz[i] * q.z()));
         }
-        shift[i] = std::min(shift[i], SquareShift(sin_c[i], cos_c[i], sin_min[i], p / cb, cb));
+        // + 1e-15: the cancellation in corner x centre for tiny squares (absolute rounding).
+        shift[i] = std::min(shift[i],
+                            SquareShift(sin_c[i], cos_c[i], sin_min[i], p / cb + 1e-15, cb));
       }
     }
   }
@@ -355,7 +358,7 @@ Cap SquareCap(const Square& s) {
 struct Cell {
   Square s1, s2;
   int bound = 0;
-  bool exact = true;   // false: bound is inherited (the cell was known to beat `threshold`)
+  bool exact = true;   // false: bound is a looser one (the cell was known to beat `threshold`)
   int threshold = -1;  // the incumbent when it was bounded
   double r1 = 0.0, r2 = 0.0;  // SquareCap radii of s1, s2
   double radius() const { return std::max(r1, r2); }
@@ -394,7 +397,7 @@ class OpenCells {
 
 struct Evaluated {
   int bound = -1;
-  bool exact = true;  // false: only "above the threshold" is known; bound is the parent's
+  bool exact = true;  // false: only "above the threshold" is known; bound is a looser one
   int count = -1;  // consensus of the witness at the centres (when the bound beats the threshold)
   double theta = 0.0;  // the witness: ModelFromEpipoles(centres, theta); kept small (no model)
 
@@ -463,9 +466,11 @@ class alignas(128) CellEvaluator {
     int always = 0;
     arcs_.Clear();
     for (int i = 0; i < n; ++i) {
-      const double widen = v1_.shift[i] + v2_.shift[i] + kPad;
+      // Relative slack on the shifts and on r: rounding there grows as epsilon shrinks (sin a
+      // may be as small as epsilon) and asin is steep near 1; kPad alone is absolute.
+      const double widen = (v1_.shift[i] + v2_.shift[i]) * (1.0 + 1e-12) + kPad;
       // r = epsilon / (min sin a1 * min sin a2); rounding of the product is covered by kPad.
-      const double r = epsilon_ * v1_.inv_sin_min[i] * v2_.inv_sin_min[i];
+      const double r = epsilon_ * v1_.inv_sin_min[i] * v2_.inv_sin_min[i] * (1.0 + 1e-12);
       if (v1_.sin_min[i] <= 0.0 || v2_.sin_min[i] <= 0.0 || r >= 1.0 || widen >= kHalfPi) {
         ++always;  // a bearing may coincide with its epipole, or the cell is too wide here
         continue;
@@ -478,7 +483,8 @@ class alignas(128) CellEvaluator {
       arcs_.Add(v2_.angle[i] - v1_.angle[i], half);
     }
     // Cheap bounds first (each valid); the sweep only when they leave the question "does the
-    // cell beat the threshold?" open.  A cell known to beat it keeps the parent's bound.
+    // cell beat the threshold?" open.  A cell known to beat it keeps its binned upper bound
+    // (capped at the parent's), marked inexact.
     out.bound = std::min(ceiling, always + arcs_.size());
     if (out.bound > threshold) {
       out.bound = std::min(out.bound, always + arcs_.BinnedUpper());
@@ -546,7 +552,7 @@ int EpipoleCapBound(const RelativePoseData& data, const Eigen::Vector3d& c1, dou
   const auto f1 = data.Bearings1(), f2 = data.Bearings2();
   CellEvaluator ev(f1, f2, data.epsilon);
   const Frame a(c1), b(c2);
-  ev.SetCaps(a, b1, b, b2);
+  ev.SetCaps(a, std::abs(b1), b, std::abs(b2));  // a negative radius would shrink the arcs
   return ev.Evaluate(a, b, kNoCeiling, -1).bound;
 }
 
@@ -588,7 +594,15 @@ EpipoleSearchResult SearchEpipoles(const RelativePoseData& data,
   const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
   const auto f1 = data.Bearings1(), f2 = data.Bearings2();
   EpipoleSearchResult res;
-  res.best = ModelFromPose(incumbent.R, incumbent.t);  // only a true essential matrix
+  // Only a true essential matrix may be the incumbent: R projected onto SO(3), E = [t]x R.
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(incumbent.R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d R = svd.matrixU() * svd.matrixV().transpose();
+  if (R.determinant() < 0) {
+    Eigen::Matrix3d U = svd.matrixU();
+    U.col(2) *= -1.0;
+    R = U * svd.matrixV().transpose();
+  }
+  res.best = ModelFromPose(R, incumbent.t);
   res.best_count = CountInliers(f1, f2, res.best.E, data.epsilon);
 
   OpenCells open(data.size());
@@ -612,7 +626,7 @@ EpipoleSearchResult SearchEpipoles(const RelativePoseData& data,
     free_ids.push_back(k);
   }
   std::mutex free_mutex;
-  int open_max = -1;  // largest bound of cells left unresolved (too small to split)
+  std::vector<Cell> too_small;  // cells below min_radius: left open, re-bounded at the end
   // A task splits a parent (split 0 / 1: which square) into four children, or re-bounds one
   // cell exactly (kRebound); results go to the task's four slots.
   constexpr int kRebound = 2;
@@ -637,7 +651,7 @@ EpipoleSearchResult SearchEpipoles(const RelativePoseData& data,
         tasks.push_back(c);
         splits.push_back(kRebound);
       } else if (c.radius() < options.min_radius) {
-        open_max = std::max(open_max, c.bound);
+        too_small.push_back(c);
       } else {  // split the square with the larger cap
         tasks.push_back(c);
         splits.push_back(c.r1 >= c.r2 ? 0 : 1);
@@ -705,6 +719,12 @@ EpipoleSearchResult SearchEpipoles(const RelativePoseData& data,
         if (c.bound > res.best_count) open.push(c);
       }
     }
+  }
+  // Cells too small to split, re-bounded against the final incumbent (theirs may be stale).
+  int open_max = -1;
+  for (const Cell& c : too_small) {
+    const Evaluated e = evaluators[0].EvaluateExactly(c, res.best_count);
+    open_max = std::max(open_max, e.bound);
   }
   int open_bound = open_max;
   if (!open.empty()) open_bound = std::max(open_bound, open.top().bound);

@@ -205,6 +205,60 @@ TEST(EpipoleSearch, CellBoundsHoldForwardMotion) {
   ExpectCellBoundsHold(d, R, t, 4);
 }
 
+TEST(EpipoleSearch, NoEpipolePairInACellBeatsItsBound) {
+  // The best rotation (exact) at epipole pairs at the squares' corners, edge midpoints and
+  // random interior points: the strongest models a cell holds.
+  const SyntheticScene s = MakeSyntheticScene(30, 0.3, 0.5, 0.004, 21);
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::Vector3d e2 = s.truth.t, e1 = s.truth.R.transpose() * s.truth.t;
+  int checked = 0;
+  for (double half : {0.125, 0.03125, 0.0078125, 0.001953125}) {
+    for (int k = 0; k < 30; ++k) {
+      const CubeMapSquare s1 = SquareAround(Within(e1, 2 * half, rng), half, rng);
+      const CubeMapSquare s2 = SquareAround(Within(e2, 2 * half, rng), half, rng);
+      const int bound = EpipoleCellBound(s.data, s1, s2);
+      const auto point = [&](const CubeMapSquare& q, double a, double b) {
+        return CubeMapPoint(q.face, q.u + a * q.half, q.v + b * q.half);
+      };
+      for (int m = 0; m < 25; ++m) {
+        // m < 9: the 3 x 3 grid of corners, edge midpoints and centre; then random points.
+        const double a1 = m < 9 ? m % 3 - 1.0 : u(rng), b1 = m < 9 ? m / 3 - 1.0 : u(rng);
+        const double a2 = m < 9 ? (m + 4) % 3 - 1.0 : u(rng), b2 = m < 9 ? (m / 3 + 1) % 3 - 1.0 : u(rng);
+        int count = 0;
+        BestRotationForEpipoles(s.data, point(s1, a1, b1), point(s2, a2, b2), &count);
+        EXPECT_LE(count, bound) << half << " " << k << " " << m;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 3000);
+}
+
+TEST(EpipoleSearch, LimitsNeverClaimCompleteness) {
+  const SyntheticScene s = MakeSyntheticScene(40, 0.5, 0.5, 0.004, 2);
+  const int truth = static_cast<int>(InlierSet(s.data, s.truth.E).size());
+  EpipoleSearchOptions o;
+  o.max_nodes = 2000;
+  const EpipoleSearchResult a = SearchEpipoles(s.data, RelativePoseModel{}, o);
+  EXPECT_FALSE(a.complete);
+  EXPECT_TRUE(a.hit_limit);
+  EXPECT_GE(a.upper_bound, truth);  // the open bound is still a bound
+  EXPECT_EQ(a.best_count, static_cast<int>(InlierSet(s.data, a.best.E).size()));
+  o.max_nodes = 0;
+  o.time_limit_s = 0.05;
+  const EpipoleSearchResult b = SearchEpipoles(s.data, RelativePoseModel{}, o);
+  EXPECT_FALSE(b.complete);
+  EXPECT_GE(b.upper_bound, truth);
+  // A weak incumbent (the identity: few inliers) still ends at the same certified optimum.
+  o.time_limit_s = 0;
+  o.num_threads = 2;
+  const EpipoleSearchResult c = SearchEpipoles(s.data, RelativePoseModel{}, o);
+  ASSERT_TRUE(c.complete);
+  EXPECT_EQ(c.best_count, c.upper_bound);
+  EXPECT_GE(c.best_count, truth);
+}
+
 TEST(EpipoleSearch, CapBoundsHoldSidewaysMotion) {
   const SyntheticScene s = MakeSyntheticScene(40, 0.4, 0.5, 0.004, 11);
   ExpectCapBoundsHold(s.data, s.truth.R, s.truth.t, 1);

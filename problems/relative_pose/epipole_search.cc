@@ -726,10 +726,7 @@ EpipoleSearchResult SearchEpipoles(const RelativePoseData& data,
     const Evaluated e = evaluators[0].EvaluateExactly(c, res.best_count);
     open_max = std::max(open_max, e.bound);
   }
-  int open_bound = open_max;
-  if (!open.empty()) open_bound = std::max(open_bound, open.top().bound);
-  res.complete = !res.hit_limit && open_max <= res.best_count;
-  res.upper_bound = std::max(res.best_count, open_bound);
+  CloseSearch(open_max, open.empty() ? -1 : open.top().bound, &res);
   return res;
 }
 

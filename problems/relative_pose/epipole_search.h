@@ -35,6 +35,7 @@
 #include <Eigen/Core>
 
 #include "problems/relative_pose/relative_pose.h"
+#include "problems/relative_pose/search_result.h"
 
 namespace certigeo::relative_pose {
 
@@ -45,14 +46,7 @@ struct EpipoleSearchOptions {
   int num_threads = 1;         ///< cells are bounded in parallel batches; result independent
 };
 
-struct EpipoleSearchResult {
-  bool complete = false;   ///< every cell resolved: upper_bound is proven
-  int best_count = 0;      ///< consensus of `best` (the InlierSet formula)
-  int upper_bound = 0;     ///< proven maximum (when complete) or largest open bound
-  RelativePoseModel best;  ///< a true essential matrix of consensus best_count
-  std::int64_t nodes = 0;  ///< cells bounded
-  bool hit_limit = false;  ///< stopped by max_nodes / time_limit_s
-};
+using EpipoleSearchResult = SearchResult;
 
 /// Upper bound on the consensus of every (R, t) whose epipoles lie within b1 of c1 (view 1) and
 /// within b2 of c2 (view 2); c1, c2 unit, 0 <= b < pi / 2.  Exposed for tests of bound validity.

@@ -222,10 +222,7 @@ RotationSearchResult SearchRotations(const RelativePoseData& data,
       if (bound > res.best_count) open.push({batch[k].centre, batch[k].half, bound});
     }
   }
-  int open_bound = open_max;
-  if (!open.empty()) open_bound = std::max(open_bound, open.top().bound);
-  res.complete = !res.hit_limit && open_max <= res.best_count;
-  res.upper_bound = std::max(res.best_count, open_bound);
+  CloseSearch(open_max, open.empty() ? -1 : open.top().bound, &res);
   return res;
 }
 

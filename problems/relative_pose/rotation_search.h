@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "problems/relative_pose/relative_pose.h"
+#include "problems/relative_pose/search_result.h"
 
 namespace certigeo::relative_pose {
 
@@ -29,14 +30,7 @@ struct RotationSearchOptions {
   std::vector<bool> required;
 };
 
-struct RotationSearchResult {
-  bool complete = false;        ///< every cube resolved: upper_bound is proven
-  int best_count = 0;           ///< consensus of `best` (InlierSet)
-  int upper_bound = 0;          ///< proven maximum (when complete) or largest open bound
-  RelativePoseModel best;       ///< a true essential matrix of consensus best_count
-  std::int64_t nodes = 0;       ///< cubes bounded
-  bool hit_limit = false;       ///< stopped by max_nodes / time_limit_s
-};
+using RotationSearchResult = SearchResult;
 
 /// The best translation for a fixed rotation (exact band sweep at half-width epsilon): a true
 /// essential matrix and its consensus under InlierSet.  f1/f2 are data's bearings.

@@ -55,13 +55,7 @@ SolveResult SolveRelativePose(const RelativePoseData& data, const SolveOptions& 
   const int threads = options.num_threads > 0
                           ? options.num_threads
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  // What the search proved, whichever search ran.
-  struct {
-    bool complete = false, hit_limit = false;
-    int best_count = 0, upper_bound = 0;
-    RelativePoseModel best;
-    std::int64_t nodes = 0;
-  } search;
+  SearchResult search;  // what the search proved, whichever search ran
   if (root.upper_bound <= ransac.inliers) {
     search.complete = true;
     search.best = ransac.model;
@@ -74,26 +68,18 @@ SolveResult SolveRelativePose(const RelativePoseData& data, const SolveOptions& 
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       left = std::max(1e-6, options.time_limit_s - used);
     }
-    const auto take = [&](const auto& r) {
-      search.complete = r.complete;
-      search.hit_limit = r.hit_limit;
-      search.best_count = r.best_count;
-      search.upper_bound = r.upper_bound;
-      search.best = r.best;
-      search.nodes = r.nodes;
-    };
     if (options.rotation_search) {
       RotationSearchOptions ro;
       ro.max_nodes = options.max_nodes;
       ro.time_limit_s = left;
       ro.num_threads = threads;
-      take(SearchRotations(data, ransac.model, ro));
+      search = SearchRotations(data, ransac.model, ro);
     } else {
       EpipoleSearchOptions eo;
       eo.max_nodes = options.max_nodes;
       eo.time_limit_s = left;
       eo.num_threads = threads;
-      take(SearchEpipoles(data, ransac.model, eo));
+      search = SearchEpipoles(data, ransac.model, eo);
     }
   }
   res.nodes = search.nodes;

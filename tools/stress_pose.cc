@@ -92,11 +92,13 @@ StressTally StressAbsolutePose(int count, std::uint64_t seed) {
 
 // ---- relative pose ----------------------------------------------------------------------
 
-// Scales an essential matrix to singular values (1, 1, 0), the normalization of |t| = 1.
+// The nearest matrix U diag(1, 1, 0) V' (a true normalized essential matrix, |t| = 1).  The
+// five-point solver's roots are only essential up to rounding, and on degenerate samples not
+// at all (singular values like (1, 0.05, 0.001) were seen): scoring such a matrix as a model
+// would compare certigeo against something outside the model set.
 Eigen::Matrix3d NormalizeEssential(const Eigen::Matrix3d& E) {
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(E);
-  const double s = svd.singularValues()[0];
-  return s > 0 ? Eigen::Matrix3d(E / s) : E;
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(E, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  return svd.matrixU() * Eigen::Vector3d(1.0, 1.0, 0.0).asDiagonal() * svd.matrixV().transpose();
 }
 
 int IndependentRelativeConsensus(const relative_pose::RelativePoseData& d, std::mt19937_64& rng) {

@@ -10,6 +10,7 @@
 
 #include "problems/relative_pose/geometry.h"
 #include "problems/relative_pose/incumbent_search.h"
+#include "problems/relative_pose/refinement.h"
 #include "problems/relative_pose/relative_pose.h"
 #include "problems/relative_pose/rotation_search.h"
 #include "problems/relative_pose/sphere_consensus.h"
@@ -175,6 +176,37 @@ TEST(RelativePose, BudgetNeverClaimsOptimal) {
   EXPECT_GE(r.upper_bound, r.num_inliers);
   EXPECT_GE(r.num_inliers, r.ransac_inliers);
   EXPECT_EQ(r.inliers, InlierSet(s.data, r.model.E));
+}
+
+TEST(RelativePose, LmiLeastSquaresRecoversTheEssentialMatrix) {
+  const SyntheticScene s = MakeSyntheticScene(30, 0.0, 0.0, 0.004, 6);
+  std::vector<int> all(s.data.size());
+  for (int i = 0; i < s.data.size(); ++i) all[i] = i;
+  const auto off = [&](const Eigen::Matrix3d& E) {
+    return std::min((E - s.truth.E).norm(), (E + s.truth.E).norm());
+  };
+  Eigen::Matrix3d E;
+  ASSERT_TRUE(LmiLeastSquares(s.data, all, s.truth.E, &E));
+  EXPECT_LT(off(E), 1e-5);  // noise-free: the least squares optimum is the truth
+  // Started from a perturbed model (2 degrees, 3 degrees of translation), it returns to it.
+  const RelativePoseModel start =
+      ModelFromPose(RotationFromAngleAxis(Eigen::Vector3d(0.02, -0.02, 0.01)) * s.truth.R,
+                    s.truth.t + Eigen::Vector3d(0.0, 0.05, -0.02));
+  ASSERT_TRUE(LmiLeastSquares(s.data, all, start.E, &E));
+  EXPECT_LT(off(E), 1e-5);
+  EXPECT_GT(off(start.E), 1e-2);
+  // With noise, the refinement (LMI least squares, then the local Sampson minimization) never
+  // loses a certified inlier and lowers the Sampson cost of the input model.
+  const SyntheticScene n = MakeSyntheticScene(30, 0.0, 0.5, 0.004, 6);
+  RelativePoseModel m = start;
+  const std::vector<int> in = InlierSet(n.data, m.E);
+  const double before = SampsonCost(n.data, m.E, in);
+  if (RefineOnInliers(n.data, in, &m)) {
+    EXPECT_LT(SampsonCost(n.data, m.E, in), before);
+    const std::vector<int> after = InlierSet(n.data, m.E);
+    EXPECT_TRUE(std::includes(after.begin(), after.end(), in.begin(), in.end()));
+  }
+  EXPECT_LE(SampsonCost(n.data, m.E, in), before);
 }
 
 TEST(RelativePose, RansacFindsThePlantedSetWithoutOutliers) {

@@ -1,19 +1,20 @@
 // `certigeo bench stress` runs of the pose modules.  The independent check uses OpenGV's
 // minimal solvers (Kneip P3P, Stewenius five-point) on random minimal samples — code that
 // shares nothing with our modules — and scores every candidate with the module's own
-// criterion; a certified optimum that such a candidate (or the planted truth) beats is a
-// contradiction.
+// criterion (relative pose: after projecting it to an essential matrix); a certified optimum
+// that such a candidate (or the planted truth) beats is a contradiction.
 #include <algorithm>
 #include <random>
 #include <string>
 
-#include <Eigen/SVD>
+#include <Eigen/Core>
 #include <opengv/absolute_pose/CentralAbsoluteAdapter.hpp>
 #include <opengv/absolute_pose/methods.hpp>
 #include <opengv/relative_pose/CentralRelativeAdapter.hpp>
 #include <opengv/relative_pose/methods.hpp>
 
 #include "problems/absolute_pose/absolute_pose.h"
+#include "problems/relative_pose/geometry.h"
 #include "problems/relative_pose/relative_pose.h"
 #include "tools/stress_tally.h"
 
@@ -92,14 +93,6 @@ StressTally StressAbsolutePose(int count, std::uint64_t seed) {
 
 // ---- relative pose ----------------------------------------------------------------------
 
-// The nearest matrix U diag(1, 1, 0) V' (a true normalized essential matrix, |t| = 1).  The
-// five-point solver's roots are only essential up to rounding, and on degenerate samples not
-// at all (singular values like (1, 0.05, 0.001) were seen): scoring such a matrix as a model
-// would compare certigeo against something outside the model set.
-Eigen::Matrix3d NormalizeEssential(const Eigen::Matrix3d& E) {
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(E, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  return svd.matrixU() * Eigen::Vector3d(1.0, 1.0, 0.0).asDiagonal() * svd.matrixV().transpose();
-}
 
 int IndependentRelativeConsensus(const relative_pose::RelativePoseData& d, std::mt19937_64& rng) {
   opengv::bearingVectors_t b1, b2;
@@ -118,7 +111,12 @@ int IndependentRelativeConsensus(const relative_pose::RelativePoseData& d, std::
       if (!E.allFinite()) continue;
       // Either orientation of OpenGV's convention is an essential matrix, hence a valid model
       // for our criterion |f2' E f1| <= eps; score both.
-      for (const Eigen::Matrix3d& cand : {NormalizeEssential(E), NormalizeEssential(E.transpose())}) {
+      // Projected to U diag(1, 1, 0) V' (a true normalized essential matrix, |t| = 1): the
+      // five-point roots are essential only up to rounding, and on degenerate samples not at
+      // all (singular values like (1, 0.05, 0.001) were seen), which would score a matrix
+      // outside the model set.
+      for (const Eigen::Matrix3d& cand :
+           {relative_pose::ProjectToEssential(E), relative_pose::ProjectToEssential(E.transpose())}) {
         best = std::max(best, static_cast<int>(relative_pose::InlierSet(d, cand).size()));
       }
     }

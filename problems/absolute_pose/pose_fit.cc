@@ -15,13 +15,6 @@ Eigen::Matrix3d ExpSO3(const Eigen::Vector3d& w) {
   return a > 0 ? Eigen::AngleAxisd(a, w / a).toRotationMatrix() : Eigen::Matrix3d::Identity();
 }
 
-Eigen::Matrix3d ProjectToRotation(const Eigen::Matrix3d& M) {
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(2, 2) = -1.0;
-  return svd.matrixU() * D * svd.matrixV().transpose();
-}
-
 bool Kabsch(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Vector3d>& P,
             PoseModel* out) {
   if (X.size() < 3 || X.size() != P.size()) return false;

@@ -2,6 +2,8 @@
 // reprojection error, and a minimax fit (NLopt) used by the exact leaf decision.
 #pragma once
 
+#include "problems/common/rotation.h"
+
 #include <vector>
 
 #include <Eigen/Core>
@@ -33,7 +35,7 @@ double MinimaxFit(const AbsolutePoseData& data, const std::vector<int>& idx, Pos
 
 /// Rotation matrix of a rotation vector.
 Eigen::Matrix3d ExpSO3(const Eigen::Vector3d& w);
-/// Nearest rotation to a 3x3 matrix (polar decomposition, det +1).
-Eigen::Matrix3d ProjectToRotation(const Eigen::Matrix3d& M);
+/// Nearest rotation to a 3x3 matrix (problems/common/rotation.h).
+using problems::ProjectToRotation;
 
 }  // namespace certigeo::absolute_pose

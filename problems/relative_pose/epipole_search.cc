@@ -10,9 +10,9 @@
 #include <vector>
 
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 
 #include "bnb/thread_pool.h"
+#include "problems/common/rotation.h"
 #include "problems/relative_pose/geometry.h"
 
 namespace certigeo::relative_pose {
@@ -315,13 +315,6 @@ RelativePoseModel ModelFromEpipoles(const Frame& a, const Frame& b, double theta
   return ModelFromPose(R, b.c);
 }
 
-int CountInliers(const std::vector<Eigen::Vector3d>& f1, const std::vector<Eigen::Vector3d>& f2,
-                 const Eigen::Matrix3d& E, double epsilon) {
-  int c = 0;  // InlierSet's formula on the same bearings
-  for (size_t i = 0; i < f1.size(); ++i) c += std::abs(f2[i].dot(E * f1[i])) <= epsilon ? 1 : 0;
-  return c;
-}
-
 using Square = CubeMapSquare;
 
 Eigen::Vector3d FacePoint(int face, double u, double v) {
@@ -595,14 +588,7 @@ EpipoleSearchResult SearchEpipoles(const RelativePoseData& data,
   const auto f1 = data.Bearings1(), f2 = data.Bearings2();
   EpipoleSearchResult res;
   // Only a true essential matrix may be the incumbent: R projected onto SO(3), E = [t]x R.
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(incumbent.R, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d R = svd.matrixU() * svd.matrixV().transpose();
-  if (R.determinant() < 0) {
-    Eigen::Matrix3d U = svd.matrixU();
-    U.col(2) *= -1.0;
-    R = U * svd.matrixV().transpose();
-  }
-  res.best = ModelFromPose(R, incumbent.t);
+  res.best = ModelFromPose(problems::ProjectToRotation(incumbent.R), incumbent.t);
   res.best_count = CountInliers(f1, f2, res.best.E, data.epsilon);
 
   OpenCells open(data.size());

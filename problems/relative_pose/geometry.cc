@@ -84,6 +84,13 @@ RelativePoseModel ModelFromPose(const Eigen::Matrix3d& R, const Eigen::Vector3d&
   return m;
 }
 
+int CountInliers(const std::vector<Eigen::Vector3d>& f1, const std::vector<Eigen::Vector3d>& f2,
+                 const Eigen::Matrix3d& E, double epsilon) {
+  int c = 0;
+  for (size_t i = 0; i < f1.size(); ++i) c += std::abs(f2[i].dot(E * f1[i])) <= epsilon ? 1 : 0;
+  return c;
+}
+
 Eigen::Matrix3d ProjectToEssential(const Eigen::Matrix3d& M) {
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
   return svd.matrixU() * Eigen::Vector3d(1, 1, 0).asDiagonal() * svd.matrixV().transpose();

@@ -16,6 +16,10 @@ namespace certigeo::relative_pose {
 Eigen::Matrix3d Skew(const Eigen::Vector3d& v);
 /// exp([r]x): rotation by |r| radians about r / |r|.
 Eigen::Matrix3d RotationFromAngleAxis(const Eigen::Vector3d& r);
+/// #{i : |f2_i' E f1_i| <= epsilon}: InlierSet's count on bearings already computed (InlierSet
+/// recomputes them from the pixels on every call).
+int CountInliers(const std::vector<Eigen::Vector3d>& f1, const std::vector<Eigen::Vector3d>& f2,
+                 const Eigen::Matrix3d& E, double epsilon);
 /// E = [t]x R with t normalized (t must be nonzero).
 RelativePoseModel ModelFromPose(const Eigen::Matrix3d& R, const Eigen::Vector3d& t);
 /// Nearest matrix of the form U diag(1,1,0) V' (Frobenius), i.e. a normalized essential matrix.

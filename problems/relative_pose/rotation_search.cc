@@ -123,10 +123,7 @@ RelativePoseModel BestTranslation(const RelativePoseData& data, const std::vecto
   const std::vector<double> exact(f1.size(), data.epsilon * (1.0 - 1e-9));
   const SphereConsensus at = MaxBandConsensus(normals, exact, 0.0);
   const RelativePoseModel m = ModelFromPose(R, at.t);
-  // InlierSet's formula on the same bearings (InlierSet itself recomputes them per call).
-  int c = 0;
-  for (size_t i = 0; i < f1.size(); ++i) c += std::abs(f2[i].dot(m.E * f1[i])) <= data.epsilon ? 1 : 0;
-  *count = c;
+  *count = CountInliers(f1, f2, m.E, data.epsilon);
   return m;
 }
 

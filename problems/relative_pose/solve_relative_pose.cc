@@ -2,8 +2,8 @@
 // epipoles (or, on request, over rotations), then refinement on the certified inlier set.
 #include <algorithm>
 #include <chrono>
-#include <thread>
 
+#include "bnb/thread_pool.h"
 #include "problems/relative_pose/epipole_search.h"
 #include "problems/relative_pose/geometry.h"
 #include "problems/relative_pose/incumbent_search.h"
@@ -52,9 +52,7 @@ SolveResult SolveRelativePose(const RelativePoseData& data, const SolveOptions& 
   res.sdp_solves = root.sdp_solves;
   res.sdp_failures = root.sdp_failures;
 
-  const int threads = options.num_threads > 0
-                          ? options.num_threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = bnb::ThreadPool::ResolveThreadCount(options.num_threads);
   SearchResult search;  // what the search proved, whichever search ran
   if (root.upper_bound <= ransac.inliers) {
     search.complete = true;

@@ -10,6 +10,7 @@ add_library(certigeo_sdp
   dense_la.cc
   schur.cc
   newton.cc
+  presolve.cc
   solver.cc
 )
 certigeo_library(certigeo_sdp)

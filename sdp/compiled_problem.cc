@@ -72,6 +72,11 @@ CompiledProblem Compile(const ConicProblem& problem) {
   for (const auto& block : cp.blocks) a0_sq += block.a0_norm * block.a0_norm;
   cp.a0_norm = std::sqrt(a0_sq);
 
+  std::vector<size_t> coef_count(cp.blocks.size(), 0);
+  for (const auto& a : problem.A) {
+    for (const auto& part : a.parts) ++coef_count[part.block];
+  }
+  for (size_t k = 0; k < cp.blocks.size(); ++k) cp.blocks[k].coefs.reserve(coef_count[k]);
   for (int i = 0; i < cp.m; ++i) {
     for (const auto& part : problem.A[i].parts) {
       auto& block = cp.blocks[part.block];
@@ -84,12 +89,39 @@ CompiledProblem Compile(const ConicProblem& problem) {
     }
   }
   for (auto& block : cp.blocks) {
-    if (block.cone.kind == ConeKind::PSD) {
+    const bool psd = block.cone.kind == ConeKind::PSD;
+    const int n = block.cone.dim;
+    auto flatten = [&](const std::vector<Entry>& upper, int var, std::vector<FlatEntry>* out) {
+      for (const auto& e : upper) {
+        out->push_back({var, psd ? e.row + e.col * n : e.row, e.value});
+        if (psd && e.row != e.col) out->push_back({var, e.col + e.row * n, e.value});
+      }
+    };
+    size_t total = 0;
+    for (const auto& coef : block.coefs) total += (psd ? 2 : 1) * coef.upper.size();
+    block.flat.reserve(total);
+    for (const auto& coef : block.coefs) flatten(coef.upper, coef.var, &block.flat);
+    flatten(block.a0, 0, &block.flat_a0);
+    if (psd) {
       ChooseSchurPaths(&block);
     } else {
       block.dense_coefs = Eigen::MatrixXd::Zero(block.cone.dim, block.coefs.size());
       for (size_t j = 0; j < block.coefs.size(); ++j) {
         for (const auto& e : block.coefs[j].upper) block.dense_coefs(e.row, j) = e.value;
+      }
+      const size_t nc = block.coefs.size();
+      block.schur_offset.clear();
+      for (size_t q = 0; q < nc; ++q) {
+        for (size_t p = 0; p <= q; ++p) {
+          const long a = std::min(block.coefs[p].var, block.coefs[q].var);
+          const long b = std::max(block.coefs[p].var, block.coefs[q].var);
+          block.schur_offset.push_back(a + b * static_cast<long>(cp.m));
+        }
+      }
+      if (block.cone.kind == ConeKind::SecondOrder) {
+        Eigen::MatrixXd jb = block.dense_coefs;
+        jb.bottomRows(jb.rows() - 1) *= -1.0;
+        block.soc_bjb = block.dense_coefs.transpose() * jb;
       }
     }
   }
@@ -98,44 +130,25 @@ CompiledProblem Compile(const ConicProblem& problem) {
 
 void ApplyAdjoint(const CompiledProblem& cp, const Eigen::VectorXd& y, BlockMatrix* out,
                   bool subtract_a0) {
+  const double* yd = y.data();
   for (size_t k = 0; k < cp.blocks.size(); ++k) {
     const auto& block = cp.blocks[k];
     Eigen::MatrixXd& B = out->blocks[k];
     B.setZero();
-    const bool psd = block.cone.kind == ConeKind::PSD;
-    auto add = [&](const std::vector<Entry>& entries, double alpha) {
-      for (const auto& e : entries) {
-        if (psd) {
-          B(e.row, e.col) += alpha * e.value;
-          if (e.row != e.col) B(e.col, e.row) += alpha * e.value;
-        } else {
-          B(e.row, 0) += alpha * e.value;
-        }
-      }
-    };
-    if (subtract_a0) add(block.a0, -1.0);
-    for (const auto& coef : block.coefs) add(coef.upper, y[coef.var]);
+    double* bd = B.data();
+    if (subtract_a0) {
+      for (const auto& e : block.flat_a0) bd[e.offset] -= e.value;
+    }
+    for (const auto& e : block.flat) bd[e.offset] += e.value * yd[e.var];
   }
 }
 
 void ApplyForward(const CompiledProblem& cp, const BlockMatrix& D, Eigen::VectorXd* out) {
   out->setZero(cp.m);
+  double* od = out->data();
   for (size_t k = 0; k < cp.blocks.size(); ++k) {
-    const auto& block = cp.blocks[k];
-    const Eigen::MatrixXd& B = D.blocks[k];
-    const bool psd = block.cone.kind == ConeKind::PSD;
-    for (const auto& coef : block.coefs) {
-      double s = 0.0;
-      for (const auto& e : coef.upper) {
-        if (psd) {
-          s += e.row == e.col ? e.value * B(e.row, e.row)
-                              : e.value * (B(e.row, e.col) + B(e.col, e.row));
-        } else {
-          s += e.value * B(e.row, 0);
-        }
-      }
-      (*out)[coef.var] += s;
-    }
+    const double* bd = D.blocks[k].data();
+    for (const auto& e : cp.blocks[k].flat) od[e.var] += e.value * bd[e.offset];
   }
 }
 

@@ -25,13 +25,29 @@ struct BlockCoef {
   bool dense_schur = false;   ///< form X A_i Z^-1 densely instead of the entrywise formula
 };
 
+/// One scalar coefficient in the block's dense storage: value at data()[offset], times y[var].
+/// PSD off-diagonal entries appear twice (both triangles), so A(D) and A'(y) are plain sums.
+struct FlatEntry {
+  int var = 0;
+  int offset = 0;
+  double value = 0.0;
+};
+
 struct CompiledBlock {
   Cone cone;
+  std::vector<FlatEntry> flat;           ///< every coef's entries, in coef order
+  std::vector<FlatEntry> flat_a0;        ///< A0's entries (var unused)
   std::vector<BlockCoef> coefs;          ///< one per variable touching the block
   std::vector<Entry> a0;                 ///< A0 restricted to this block (upper triangle)
   double a0_norm = 0.0;
   // Vector cones: coefs as a dense (dim x coefs.size()) matrix, column j = coefs[j].
   Eigen::MatrixXd dense_coefs;
+  /// Second-order cones: B'JB for B = dense_coefs, J = diag(1, -1, ..., -1).  Constant, so the
+  /// Schur term B'W^-2 B = (2 g g' - B'JB) / eta^2 (g = B'u) costs O(nc^2) per iteration.
+  Eigen::MatrixXd soc_bjb;
+  /// Vector cones: for each pair p <= q of coefs (q outer, p inner), the offset of the Schur
+  /// entry M(min(var_p, var_q), max(..)) in the column-major m x m matrix.
+  std::vector<long> schur_offset;
 };
 
 struct CompiledProblem {

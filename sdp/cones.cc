@@ -291,6 +291,22 @@ void SocWinvSquared(const SocScaling& s, Eigen::MatrixXd* out) {
   W /= s.eta * s.eta;
 }
 
+void SocWinvSquaredFactors(const SocScaling& s, Eigen::VectorXd* u, double* inv_eta2) {
+  const Eigen::Index n = s.w.size();
+  if (u->size() != n) u->resize(n);
+  (*u)[0] = s.w.squaredNorm();
+  u->tail(n - 1) = (-2.0 * s.w[0]) * s.w.tail(n - 1);
+  *inv_eta2 = 1.0 / (s.eta * s.eta);
+}
+
+void SocApplyWinvSquared(const Eigen::VectorXd& u, double inv_eta2,
+                         const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out) {
+  const Eigen::Index n = v.size();
+  const double two_uv = 2.0 * u.dot(v);
+  out[0] = (two_uv * u[0] - v[0]) * inv_eta2;
+  for (Eigen::Index i = 1; i < n; ++i) out[i] = (two_uv * u[i] + v[i]) * inv_eta2;
+}
+
 void JordanProduct(const Eigen::Ref<const Eigen::VectorXd>& a,
                    const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::Ref<Eigen::VectorXd> out) {
   const Eigen::Index n = a.size();

@@ -82,6 +82,12 @@ void SocApplyWinv(const SocScaling& s, const Eigen::Ref<const Eigen::VectorXd>& 
                   Eigen::Ref<Eigen::VectorXd> out);
 /// Dense W^-2 (dim x dim), the second-order-cone block of the Schur complement.
 void SocWinvSquared(const SocScaling& s, Eigen::MatrixXd* out);
+/// W^-2 = (2 u u' - J) * inv_eta2 with u = J (w o w): W = eta P(w), so W^2 = eta^2 P(w o w)
+/// and P(v)^-1 = P(J v) for det v = 1.  *u is resized only if needed.
+void SocWinvSquaredFactors(const SocScaling& s, Eigen::VectorXd* u, double* inv_eta2);
+/// out = (2 u (u'v) - J v) * inv_eta2, i.e. W^-2 v from the factors above.
+void SocApplyWinvSquared(const Eigen::VectorXd& u, double inv_eta2,
+                         const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out);
 /// Jordan product a o b = (a'b, a0 b1 + b0 a1).
 void JordanProduct(const Eigen::Ref<const Eigen::VectorXd>& a,
                    const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::Ref<Eigen::VectorXd> out);

@@ -16,7 +16,9 @@ struct BlockScaling {
   Eigen::MatrixXd LX, LZ, Zinv;             // PSD: Cholesky factors, Z^-1
   Eigen::VectorXd h;                        // Nonnegative: x / z
   SocScaling soc;                           // SecondOrder: NT scaling
-  Eigen::MatrixXd H;                        // SecondOrder: W^-2
+  Eigen::VectorXd u;                        // SecondOrder: W^-2 = (2 u u' - J) inv_eta2
+  double inv_eta2 = 1.0;
+  Eigen::VectorXd g;                        // SecondOrder: Schur scratch, B'u
   Eigen::MatrixXd work1, work2, work3;      // scratch
   SmallEigWorkspace small_eig;                          // step lengths, small blocks
   EigWorkspace eigws;                                   // step lengths, large blocks (LAPACK)
@@ -40,6 +42,10 @@ struct IpmState {
   Eigen::MatrixXd Bz, MtBz, K;
   Eigen::VectorXd r2, dxz, tmp_nz, dxz_corr;
   Eigen::VectorXd dy_corr;
+  // Extended-precision refinement (small blocks only): scratch of max block order squared.
+  std::vector<long double> ld_dz, ld_t, ld_dx;
+  std::vector<long double> ld_dy, ld_best, ld_r, ld_schur;
+  bool ld_refine = false;     // every cone block is small enough and there are no Zero blocks
   // Conjugate-gradient refinement of dy against the exact Schur operator.
   Eigen::VectorXd pcg_r, pcg_z, pcg_p, pcg_q, pcg_x;
   BlockMatrix op_in, op_out;

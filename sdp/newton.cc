@@ -6,12 +6,22 @@
 // Nonnegative blocks and W^-2 (Nesterov-Todd) on second-order cones.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sdp/dense_la.h"
 #include "sdp/ipm_state.h"
 #include "sdp/schur.h"
 
 namespace certigeo::sdp::internal {
+
+namespace {
+// Blocks up to this order allow the extended-precision refinement of SolveNewton (its cost is
+// ~n^3 x87 operations per block and per round).
+constexpr int kLdRefineMaxDim = 40;
+constexpr int kLdRefineMaxVars = 400;
+// The long double solve runs when the double one misses A(dX) = rb by this fraction of |rb|.
+constexpr double kLdTrigger = 1e-3;
+}  // namespace
 
 void IpmState::Allocate(const CompiledProblem& cp) {
   const int m = cp.m;
@@ -48,9 +58,8 @@ void IpmState::Allocate(const CompiledProblem& cp) {
         break;
       case ConeKind::SecondOrder:
         sc.soc.w = sc.soc.lambda = Eigen::VectorXd::Zero(n);
-        sc.H = Eigen::MatrixXd::Zero(n, n);
-        sc.sub = Eigen::MatrixXd::Zero(nc, nc);
-        sc.tmp = Eigen::MatrixXd::Zero(n, nc);
+        sc.u = Eigen::VectorXd::Zero(n);
+        sc.g = Eigen::VectorXd::Zero(nc);
         sc.v1 = sc.v2 = sc.v3 = Eigen::VectorXd::Zero(n);
         break;
       case ConeKind::Zero:
@@ -70,6 +79,21 @@ void IpmState::Allocate(const CompiledProblem& cp) {
   K = Eigen::MatrixXd::Zero(nz, nz);
   r2 = dxz = tmp_nz = dxz_corr = Eigen::VectorXd::Zero(nz);
   dy_corr = Eigen::VectorXd::Zero(m);
+  int max_sq = 0;
+  ld_refine = nz == 0;
+  for (const auto& b : cp.blocks) {
+    const int n = b.cone.dim;
+    max_sq = std::max(max_sq, b.cone.kind == ConeKind::PSD ? n * n : n);
+    if (b.cone.kind == ConeKind::PSD && n >= kLdRefineMaxDim) ld_refine = false;
+  }
+  if (m > kLdRefineMaxVars) ld_refine = false;
+  ld_dz.assign(max_sq, 0.0L);
+  ld_t.assign(max_sq, 0.0L);
+  ld_dx.assign(max_sq, 0.0L);
+  ld_dy.assign(m, 0.0L);
+  ld_best.assign(m, 0.0L);
+  ld_r.assign(m, 0.0L);
+  ld_schur.assign(ld_refine ? static_cast<size_t>(m) * m : 0, 0.0L);
   pcg_r = pcg_z = pcg_p = pcg_q = pcg_x = Eigen::VectorXd::Zero(m);
 }
 
@@ -204,7 +228,7 @@ void ApplyH(const CompiledBlock& block, BlockScaling* sc, const Eigen::MatrixXd&
   switch (block.cone.kind) {
     case ConeKind::PSD: SymTripleProduct(X, D, sc->Zinv, &sc->work3, out); break;
     case ConeKind::Nonnegative: out->col(0) = sc->h.cwiseProduct(D.col(0)); break;
-    case ConeKind::SecondOrder: out->col(0).noalias() = sc->H * D.col(0); break;
+    case ConeKind::SecondOrder: SocApplyWinvSquared(sc->u, sc->inv_eta2, D.col(0), out->col(0)); break;
     case ConeKind::Zero: out->setZero(); break;
   }
 }
@@ -240,8 +264,8 @@ bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s) {
         break;
       case ConeKind::SecondOrder:
         if (!ComputeSocScaling(X.col(0), Z.col(0), &sc.soc)) return false;
-        SocWinvSquared(sc.soc, &sc.H);
-        AddVectorSchur(block, sc.H, &s->M, &sc.sub, &sc.tmp);
+        SocWinvSquaredFactors(sc.soc, &sc.u, &sc.inv_eta2);
+        AddSocSchur(block, sc.u, sc.inv_eta2, &s->M, &sc.g);
         break;
       case ConeKind::Zero: break;
     }
@@ -401,6 +425,175 @@ void ApplyOperator(const CompiledProblem& cp, IpmState* s, const Eigen::VectorXd
 
 constexpr int kPcgMaxIter = 10;
 
+// ---- Extended precision (long double) Newton solve, the fallback for ill-posed problems ----
+// In double, dZ = A'(dy) + Rz carries an absolute error of eps |A| |dy|, and H amplifies it by
+// |X| |Z^-1|.  In ill-posed problems (SDPLIB hinf: |y| ~ 1e4, Z^-1 ~ 1e7) that error dominates
+// A(dX) - rb, so the X step is cut short and the equality residual stalls.  The fallback keeps
+// dy, dZ and dX in long double until they are stored, and solves with the Schur matrix of the
+// same long double operator, so the direction meets A(dX) = rb to long double accuracy.
+
+// Linear part: out = Op(v) = A(H(A'(v))).  Affine (v = dy): dZ = A'(v) + Rz, dX = G - H(dZ),
+// stored rounded, and out = A(dX) - rb.  `unit` >= 0 means v = e_unit (only its coefs are read).
+void LongDoubleApply(const CompiledProblem& cp, IpmState* s, const long double* v, int unit,
+                     bool affine, BlockMatrix* dX, BlockMatrix* dZ, long double* out) {
+  for (int i = 0; i < cp.m; ++i) out[i] = 0.0L;
+  for (size_t k = 0; k < cp.blocks.size(); ++k) {
+    const auto& block = cp.blocks[k];
+    const int n = block.cone.dim;
+    const bool psd = block.cone.kind == ConeKind::PSD;
+    const int len = psd ? n * n : n;
+    long double* dz = s->ld_dz.data();
+    long double* dx = s->ld_dx.data();
+    const double* rz = s->Rz.blocks[k].data();
+    for (int i = 0; i < len; ++i) dz[i] = affine ? rz[i] : 0.0L;
+    bool touched = affine;
+    if (unit >= 0) {
+      for (const auto& coef : block.coefs) {
+        if (coef.var != unit) continue;
+        touched = true;
+        for (const auto& e : coef.upper) {
+          dz[psd ? e.row + e.col * n : e.row] += e.value;
+          if (psd && e.row != e.col) dz[e.col + e.row * n] += e.value;
+        }
+      }
+    } else {
+      touched = touched || !block.flat.empty();
+      for (const auto& e : block.flat) dz[e.offset] += e.value * v[e.var];
+    }
+    if (!touched) continue;
+    const double* g = s->G.blocks[k].data();
+    const auto& sc = s->scaling[k];
+    switch (block.cone.kind) {
+      case ConeKind::PSD: {
+        // t = X dz, then dx = -sym(t Z^-1) (+ G).
+        long double* t = s->ld_t.data();
+        const double* x = s->X.blocks[k].data();
+        const double* zi = sc.Zinv.data();
+        for (int j = 0; j < n; ++j) {
+          for (int i = 0; i < n; ++i) {
+            long double acc = 0.0L;
+            for (int l = 0; l < n; ++l) acc += x[i + l * n] * dz[l + j * n];
+            t[i + j * n] = acc;
+          }
+        }
+        for (int j = 0; j < n; ++j) {
+          for (int i = 0; i < n; ++i) {
+            long double acc = 0.0L;
+            for (int l = 0; l < n; ++l) acc += t[i + l * n] * zi[l + j * n];
+            dx[i + j * n] = acc;
+          }
+        }
+        for (int j = 0; j < n; ++j) {
+          for (int i = 0; i <= j; ++i) {
+            const long double h = 0.5L * (dx[i + j * n] + dx[j + i * n]);
+            dx[i + j * n] = (affine ? g[i + j * n] : 0.0L) - h;
+            dx[j + i * n] = (affine ? g[j + i * n] : 0.0L) - h;
+          }
+        }
+        break;
+      }
+      case ConeKind::Nonnegative:
+        for (int i = 0; i < n; ++i) dx[i] = (affine ? g[i] : 0.0L) - sc.h[i] * dz[i];
+        break;
+      case ConeKind::SecondOrder: {
+        long double uv = 0.0L;
+        for (int i = 0; i < n; ++i) uv += sc.u[i] * dz[i];
+        for (int i = 0; i < n; ++i) {
+          const long double jv = i == 0 ? dz[0] : -dz[i];
+          dx[i] = (affine ? g[i] : 0.0L) - (2.0L * uv * sc.u[i] - jv) * sc.inv_eta2;
+        }
+        break;
+      }
+      case ConeKind::Zero: break;
+    }
+    if (affine) {
+      double* dxd = dX->blocks[k].data();
+      double* dzd = dZ->blocks[k].data();
+      for (int i = 0; i < len; ++i) {
+        dxd[i] = static_cast<double>(dx[i]);
+        dzd[i] = static_cast<double>(dz[i]);
+      }
+    }
+    for (const auto& e : block.flat) out[e.var] += e.value * dx[e.offset];
+  }
+  // out holds A(dx); the linear part has dx = -H(A'v).
+  for (int i = 0; i < cp.m; ++i) out[i] = affine ? out[i] - s->rb[i] : -out[i];
+}
+
+long double LdNorm(const long double* v, int m) {
+  long double sq = 0.0L;
+  for (int i = 0; i < m; ++i) sq += v[i] * v[i];
+  return std::sqrt(sq);
+}
+
+// Lower Cholesky of the m x m column-major matrix in place; false if not positive definite.
+bool LdCholesky(long double* a, int m) {
+  for (int j = 0; j < m; ++j) {
+    long double d = a[j + j * m];
+    for (int k = 0; k < j; ++k) d -= a[j + k * m] * a[j + k * m];
+    if (!(d > 0.0L)) return false;
+    const long double ljj = std::sqrt(d);
+    a[j + j * m] = ljj;
+    for (int i = j + 1; i < m; ++i) {
+      long double v = a[i + j * m];
+      for (int k = 0; k < j; ++k) v -= a[i + k * m] * a[j + k * m];
+      a[i + j * m] = v / ljj;
+    }
+  }
+  return true;
+}
+
+void LdCholeskySolve(const long double* l, int m, long double* b) {
+  for (int i = 0; i < m; ++i) {
+    long double v = b[i];
+    for (int k = 0; k < i; ++k) v -= l[i + k * m] * b[k];
+    b[i] = v / l[i + i * m];
+  }
+  for (int i = m - 1; i >= 0; --i) {
+    long double v = b[i];
+    for (int k = i + 1; k < m; ++k) v -= l[k + i * m] * b[k];
+    b[i] = v / l[i + i * m];
+  }
+}
+
+// Replaces (dy, dX, dZ) by the long double solution when it has the smaller equality miss
+// |A(dX) - rb|; `miss` is the double path's.  Returns the miss of the direction kept.
+double LongDoubleNewton(const CompiledProblem& cp, IpmState* s, double tol, double miss,
+                        Eigen::VectorXd* dy, BlockMatrix* dX, BlockMatrix* dZ) {
+  const int m = cp.m;
+  long double* M = s->ld_schur.data();
+  for (int j = 0; j < m; ++j) {
+    LongDoubleApply(cp, s, nullptr, j, false, dX, dZ, M + static_cast<long>(j) * m);
+  }
+  for (int j = 0; j < m; ++j) {
+    for (int i = 0; i < j; ++i) {
+      const long double v = 0.5L * (M[i + j * m] + M[j + i * m]);
+      M[i + j * m] = M[j + i * m] = v;
+    }
+  }
+  if (!LdCholesky(M, m)) return miss;
+  long double* ldy = s->ld_dy.data();
+  long double* kept = s->ld_best.data();
+  long double* r = s->ld_r.data();
+  for (int i = 0; i < m; ++i) ldy[i] = (*dy)[i];
+  // Refinement from the double direction: dy += Op^-1 (A(dX) - rb), residual in long double.
+  long double best = std::numeric_limits<long double>::infinity();
+  for (int round = 0; round < 4; ++round) {
+    LongDoubleApply(cp, s, ldy, -1, true, dX, dZ, r);
+    const long double now = LdNorm(r, m);
+    if (!(now < best)) break;
+    best = now;
+    std::copy(ldy, ldy + m, kept);
+    if (now <= tol) break;
+    LdCholeskySolve(M, m, r);
+    for (int i = 0; i < m; ++i) ldy[i] += r[i];
+  }
+  if (!(best < miss)) return miss;  // the caller recomputes its own direction
+  for (int i = 0; i < m; ++i) (*dy)[i] = static_cast<double>(kept[i]);
+  LongDoubleApply(cp, s, kept, -1, true, dX, dZ, r);
+  return static_cast<double>(LdNorm(r, m));
+}
+
 }  // namespace
 
 void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, BlockMatrix* dX,
@@ -463,9 +656,16 @@ void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, Bl
       // In the round-off regime CG can make things worse: keep the better direction.
       ApplyForward(cp, *dX, &s->tmp_m);
       s->tmp_m -= s->rb;
-      if (!(s->tmp_m.norm() <= miss_before)) {
+      double miss_double = s->tmp_m.norm();
+      if (!(miss_double <= miss_before)) {
         *dy -= s->pcg_x;
         RecoverDirection(cp, s, *dy, dX, dZ);
+        miss_double = miss_before;
+      }
+      if (s->ld_refine && miss_double > kLdTrigger * target && miss_double > tol) {
+        if (LongDoubleNewton(cp, s, tol, miss_double, dy, dX, dZ) >= miss_double) {
+          RecoverDirection(cp, s, *dy, dX, dZ);  // LongDoubleNewton left scratch in dX, dZ
+        }
       }
     } else {
       for (int round = 0; round < 2; ++round) {

@@ -68,6 +68,22 @@ void SparseBlockMatrix::Normalize() {
   parts = std::move(merged);
 }
 
+bool SparseBlockMatrix::IsNormalized() const {
+  for (size_t k = 0; k < parts.size(); ++k) {
+    const auto& p = parts[k];
+    if (p.entries.empty() || (k > 0 && !(parts[k - 1].block < p.block))) return false;
+    for (size_t t = 0; t < p.entries.size(); ++t) {
+      const Entry& e = p.entries[t];
+      if (e.row > e.col || e.value == 0.0) return false;
+      if (t > 0) {
+        const Entry& d = p.entries[t - 1];
+        if (!(d.row < e.row || (d.row == e.row && d.col < e.col))) return false;
+      }
+    }
+  }
+  return true;
+}
+
 int SparseBlockMatrix::NumEntries() const {
   int n = 0;
   for (const auto& p : parts) n += static_cast<int>(p.entries.size());
@@ -137,6 +153,14 @@ bool ConicProblem::Validate(std::string* why) const {
     std::string name = "A";  // appended, not operator+: GCC 12 warns falsely (-Wrestrict)
     name += std::to_string(i + 1);
     if (!CheckMatrix(cones, A[i], name, why)) return false;
+  }
+  return true;
+}
+
+bool ConicProblem::IsNormalized() const {
+  if (!A0.IsNormalized()) return false;
+  for (const auto& a : A) {
+    if (!a.IsNormalized()) return false;
   }
   return true;
 }

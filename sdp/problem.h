@@ -62,6 +62,8 @@ struct SparseBlockMatrix {
   void Add(int block, int row, int col, double value);
   /// Sorts parts by block and entries by (row, col), upper triangle, sums duplicates, drops zeros.
   void Normalize();
+  /// True when Normalize() would change nothing (checked in one pass, no allocation).
+  bool IsNormalized() const;
   /// Number of stored entries over all blocks.
   int NumEntries() const;
 };
@@ -80,6 +82,8 @@ struct ConicProblem {
   bool Validate(std::string* why) const;
   /// Normalizes every sparse matrix (see SparseBlockMatrix::Normalize).
   void Normalize();
+  /// True when every sparse matrix is already normalized.
+  bool IsNormalized() const;
 };
 
 /// Dense values of a block-diagonal quantity (X or Z).  Block k is an n x n matrix for PSD

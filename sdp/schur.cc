@@ -148,30 +148,49 @@ void AddPsdSchur(const CompiledBlock& block, const Eigen::MatrixXd& X, const Eig
 
 namespace {
 
-void ScatterUpper(const CompiledBlock& block, const Eigen::MatrixXd& sub, Eigen::MatrixXd* M) {
-  const size_t nc = block.coefs.size();
-  for (size_t q = 0; q < nc; ++q) {
-    for (size_t p = 0; p <= q; ++p) {
-      AddUpper(M, block.coefs[p].var, block.coefs[q].var,
-               sub(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(q)));
-    }
+// M(offset[t]) += scale * sub(p, q) over the pairs p <= q, in the order of schur_offset.
+void ScatterUpper(const CompiledBlock& block, const Eigen::MatrixXd& sub, double scale,
+                  Eigen::MatrixXd* M) {
+  const Eigen::Index nc = static_cast<Eigen::Index>(block.coefs.size());
+  double* Md = M->data();
+  const long* off = block.schur_offset.data();
+  for (Eigen::Index q = 0; q < nc; ++q) {
+    const double* col = sub.data() + q * sub.rows();
+    for (Eigen::Index p = 0; p <= q; ++p) Md[*off++] += scale * col[p];
   }
 }
 
 }  // namespace
 
-void AddVectorSchur(const CompiledBlock& block, const Eigen::MatrixXd& H, Eigen::MatrixXd* M,
-                    Eigen::MatrixXd* sub, Eigen::MatrixXd* tmp) {
-  tmp->noalias() = H * block.dense_coefs;
-  sub->noalias() = block.dense_coefs.transpose() * (*tmp);
-  ScatterUpper(block, *sub, M);
+void AddSocSchur(const CompiledBlock& block, const Eigen::VectorXd& u, double inv_eta2,
+                 Eigen::MatrixXd* M, Eigen::VectorXd* g) {
+  // B'W^-2 B = (2 g g' - B'JB) / eta^2 with g = B'u: a rank-one term and a constant.
+  const Eigen::Index nc = static_cast<Eigen::Index>(block.coefs.size());
+  const Eigen::Index n = block.dense_coefs.rows();
+  const double* B = block.dense_coefs.data();
+  const double* ud = u.data();
+  double* gd = g->data();
+  for (Eigen::Index j = 0; j < nc; ++j) {
+    const double* bc = B + j * n;
+    double v = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) v += bc[i] * ud[i];
+    gd[j] = v;
+  }
+  double* Md = M->data();
+  const long* off = block.schur_offset.data();
+  const double* bjb = block.soc_bjb.data();
+  for (Eigen::Index q = 0; q < nc; ++q) {
+    const double gq = 2.0 * gd[q];
+    const double* col = bjb + q * nc;
+    for (Eigen::Index p = 0; p <= q; ++p) Md[*off++] += inv_eta2 * (gq * gd[p] - col[p]);
+  }
 }
 
 void AddDiagonalSchur(const CompiledBlock& block, const Eigen::VectorXd& h, Eigen::MatrixXd* M,
                       Eigen::MatrixXd* sub, Eigen::MatrixXd* tmp) {
   tmp->noalias() = h.asDiagonal() * block.dense_coefs;
   sub->noalias() = block.dense_coefs.transpose() * (*tmp);
-  ScatterUpper(block, *sub, M);
+  ScatterUpper(block, *sub, 1.0, M);
 }
 
 bool CholeskyUpper(Eigen::MatrixXd* A) {

@@ -15,10 +15,10 @@ namespace certigeo::sdp::internal {
 void AddPsdSchur(const CompiledBlock& block, const Eigen::MatrixXd& X, const Eigen::MatrixXd& Zinv,
                  Eigen::MatrixXd* M, Eigen::MatrixXd* work, Eigen::MatrixXd* work2);
 
-/// Adds B' H B for a vector cone block, B = block.dense_coefs and H symmetric (dim x dim).
-/// `sub` is scratch.
-void AddVectorSchur(const CompiledBlock& block, const Eigen::MatrixXd& H, Eigen::MatrixXd* M,
-                    Eigen::MatrixXd* sub, Eigen::MatrixXd* tmp);
+/// Adds B'W^-2 B for a second-order cone block, B = block.dense_coefs, with the NT scaling
+/// given by W^-2 = (2 u u' - J) * inv_eta2.  `g` is scratch of length coefs.size().
+void AddSocSchur(const CompiledBlock& block, const Eigen::VectorXd& u, double inv_eta2,
+                 Eigen::MatrixXd* M, Eigen::VectorXd* g);
 
 /// Adds B' diag(h) B for a Nonnegative block.
 void AddDiagonalSchur(const CompiledBlock& block, const Eigen::VectorXd& h, Eigen::MatrixXd* M,

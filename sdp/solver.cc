@@ -12,6 +12,7 @@
 #include "sdp/compiled_problem.h"
 #include "sdp/dense_la.h"
 #include "sdp/ipm_state.h"
+#include "sdp/presolve.h"
 
 namespace certigeo::sdp {
 
@@ -50,6 +51,11 @@ struct Measures {
 
 struct Solver::Impl {
   const ConicProblem* problem = nullptr;
+  // Presolve: when some constraints are consistent combinations of others, the loop runs on
+  // `reduced` (variables `keep` only) and y is expanded with zeros on return.
+  ConicProblem reduced;
+  std::vector<int> keep;
+  bool presolved = false;
   Settings settings;
   CompiledProblem cp;
   IpmState s;
@@ -321,11 +327,55 @@ Solution Solver::Impl::Run() {
   }
   sol.status = status;
   sol.message = message;
-  sol.y = s.y;
-  sol.X = s.X;
-  sol.Z = s.Z;
+  if (presolved) {
+    sol.message += " (presolve: " + std::to_string(problem->num_vars() - cp.m) +
+                   " dependent constraints removed)";
+  }
+  auto export_point = [&] {
+    if (presolved) {
+      sol.y = Eigen::VectorXd::Zero(problem->num_vars());
+      for (size_t j = 0; j < keep.size(); ++j) sol.y[keep[j]] = s.y[static_cast<Eigen::Index>(j)];
+    } else {
+      sol.y = s.y;
+    }
+    sol.X = s.X;
+    sol.Z = s.Z;
+    sol.cert = ComputeCertificate(*problem, sol.y, sol.X, settings.y_bound);
+  };
+  export_point();
+  if (status == Status::Solved && sol.iterations > 0 &&
+      (sol.cert.min_eig_X < 0.0 || sol.cert.min_eig_Z < 0.0)) {
+    // The last step ended within round-off of the cone's boundary (smallest eigenvalues of the
+    // order of eps |X|, seen on SDPLIB hinf9): take a shorter last step, which moves the point
+    // back inside, if the shorter step still meets the tolerances.
+    const BlockMatrix X_end = s.X, Z_end = s.Z;
+    const Eigen::VectorXd y_end = s.y;
+    bool inside = false;
+    for (const double theta : {0.01, 0.1, 0.5}) {
+      for (size_t k = 0; k < cp.blocks.size(); ++k) {
+        s.X.blocks[k] = X_end.blocks[k] - (theta * last_step_x) * s.dX.blocks[k];
+        s.Z.blocks[k] = Z_end.blocks[k] - (theta * last_step_z) * s.dZ.blocks[k];
+      }
+      s.y = y_end - (theta * last_step_z) * s.dy;
+      const Measures me = Measure();
+      if (!(me.gap_rel < settings.tol_gap_rel && me.pinf < settings.tol_feas &&
+            me.dinf < settings.tol_feas)) {
+        continue;
+      }
+      export_point();
+      if (sol.cert.min_eig_X >= 0.0 && sol.cert.min_eig_Z >= 0.0) {
+        inside = true;
+        break;
+      }
+    }
+    if (!inside) {
+      s.X = X_end;
+      s.Z = Z_end;
+      s.y = y_end;
+      export_point();
+    }
+  }
   sol.time.solve_s = Seconds(start);
-  sol.cert = ComputeCertificate(*problem, sol.y, sol.X, settings.y_bound);
   if (infeasible) sol.cert.ray_residual = RayResidual(*problem, sol);
   return sol;
 }
@@ -341,7 +391,9 @@ bool Solver::Setup(const ConicProblem& problem, const Settings& settings, std::s
   internal::ConfigureBlasThreads();
   impl_->problem = &problem;
   impl_->settings = settings;
-  impl_->cp = internal::Compile(problem);
+  impl_->presolved = internal::FindIndependentConstraints(problem, &impl_->keep);
+  if (impl_->presolved) impl_->reduced = internal::RestrictVariables(problem, impl_->keep);
+  impl_->cp = internal::Compile(impl_->presolved ? impl_->reduced : problem);
   impl_->s.Allocate(impl_->cp);
   impl_->neg_a0 = impl_->s.T;  // block shapes; s.y is zero after Allocate()
   internal::ApplyAdjoint(impl_->cp, impl_->s.y, &impl_->neg_a0);
@@ -363,9 +415,14 @@ Solution Solve(const ConicProblem& problem, const Settings& settings) {
   const auto start = Clock::now();
   Solver solver;
   std::string why;
-  ConicProblem normalized = problem;
-  normalized.Normalize();
-  if (!solver.Setup(normalized, settings, &why)) {
+  // Copy only when needed: the copy and the sort cost as much as a tiny solve.
+  ConicProblem normalized;
+  const bool copy = !problem.IsNormalized();
+  if (copy) {
+    normalized = problem;
+    normalized.Normalize();
+  }
+  if (!solver.Setup(copy ? normalized : problem, settings, &why)) {
     Solution sol;
     sol.status = Status::InvalidInput;
     sol.message = why;

@@ -107,6 +107,15 @@ TEST(Cones, NesterovToddScalingIdentities) {
     SocApplyWinv(s, z, t1);
     SocApplyWinv(s, t1, t2);
     EXPECT_LT((H * z - t2).norm(), 1e-9 * (1.0 + t2.norm())) << "W^-2 dense form";
+    // The low-rank form the Schur complement and the Newton solves use.
+    Eigen::VectorXd u, t3(n);
+    double inv_eta2 = 0.0;
+    SocWinvSquaredFactors(s, &u, &inv_eta2);
+    SocApplyWinvSquared(u, inv_eta2, z, t3);
+    EXPECT_LT((t3 - t2).norm(), 1e-9 * (1.0 + t2.norm())) << "W^-2 = (2uu' - J) / eta^2";
+    Eigen::MatrixXd J = -Eigen::MatrixXd::Identity(n, n);
+    J(0, 0) = 1.0;
+    EXPECT_NEAR(u.dot(J * u), 1.0, 1e-9 * u.squaredNorm()) << "det u = 1";
   }
   SocScaling s;
   Eigen::VectorXd outside(3);

@@ -1,0 +1,108 @@
+#include "sdp/presolve.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+namespace certigeo::sdp::internal {
+
+namespace {
+
+// Rows = variables, columns = the entries of the symmetric cone product in svec order
+// (off-diagonal PSD entries scaled by sqrt 2), so S S' is the trace inner product of the A_i.
+Eigen::SparseMatrix<double> SvecRows(const ConicProblem& p, long* cols) {
+  std::vector<long> offset(p.cones.size() + 1, 0);
+  for (size_t k = 0; k < p.cones.size(); ++k) {
+    const long n = p.cones[k].dim;
+    offset[k + 1] = offset[k] + (p.cones[k].kind == ConeKind::PSD ? n * (n + 1) / 2 : n);
+  }
+  std::vector<Eigen::Triplet<double>> trip;
+  for (int i = 0; i < p.num_vars(); ++i) {
+    for (const auto& part : p.A[i].parts) {
+      const bool psd = p.cones[part.block].kind == ConeKind::PSD;
+      for (const auto& e : part.entries) {
+        const long lo = std::min(e.row, e.col), hi = std::max(e.row, e.col);
+        const long idx = psd ? offset[part.block] + hi * (hi + 1) / 2 + lo
+                             : offset[part.block] + e.row;
+        trip.emplace_back(i, idx, psd && lo != hi ? std::sqrt(2.0) * e.value : e.value);
+      }
+    }
+  }
+  *cols = offset.back();
+  Eigen::SparseMatrix<double> S(p.num_vars(), offset.back());
+  S.setFromTriplets(trip.begin(), trip.end());
+  return S;
+}
+
+}  // namespace
+
+bool FindIndependentConstraints(const ConicProblem& problem, std::vector<int>* keep) {
+  const int m = problem.num_vars();
+  long dim = 0;
+  const Eigen::SparseMatrix<double> S = SvecRows(problem, &dim);
+  if (m == 0 || (m > kPresolveMaxVars && m <= dim)) return false;
+  Eigen::MatrixXd G = Eigen::MatrixXd(S * S.transpose());
+  // Pivoted Cholesky, G(piv, piv) = L L': stop when the largest remaining pivot is negligible.
+  std::vector<int> piv(m);
+  for (int i = 0; i < m; ++i) piv[i] = i;
+  const double scale = G.diagonal().maxCoeff();
+  if (!(scale > 0.0)) return false;
+  const double tiny = 1e-12 * scale;
+  int rank = 0;
+  for (; rank < m; ++rank) {
+    int best = rank;
+    for (int i = rank + 1; i < m; ++i) {
+      if (G(i, i) > G(best, best)) best = i;
+    }
+    if (!(G(best, best) > tiny)) break;
+    if (best != rank) {
+      G.row(rank).swap(G.row(best));
+      G.col(rank).swap(G.col(best));
+      std::swap(piv[rank], piv[best]);
+    }
+    const double d = std::sqrt(G(rank, rank));
+    G(rank, rank) = d;
+    G.col(rank).tail(m - rank - 1) /= d;
+    // The trailing block is updated in full (both triangles), so later symmetric swaps stay
+    // consistent; columns < rank hold L below the diagonal.
+    const int rest = m - rank - 1;
+    for (int j = rank + 1; j < m; ++j) {
+      G.col(j).tail(rest) -= G(j, rank) * G.col(rank).tail(rest);
+    }
+  }
+  if (rank == m) return false;
+  // Consistency: c_k = alpha' c_I where A_k = sum alpha_j A_j over the independent set I.
+  // L11 alpha_hat = L21(k, :)' gives alpha in the basis of the factor: alpha = L11^-T L21(k,:)'.
+  const Eigen::MatrixXd L11 = G.topLeftCorner(rank, rank).triangularView<Eigen::Lower>();
+  Eigen::VectorXd cI(rank);
+  for (int j = 0; j < rank; ++j) cI[j] = problem.c[piv[j]];
+  for (int t = rank; t < m; ++t) {
+    Eigen::VectorXd l21 = G.row(t).head(rank).transpose();
+    const Eigen::VectorXd alpha =
+        L11.triangularView<Eigen::Lower>().transpose().solve(l21);
+    const double ck = problem.c[piv[t]];
+    const double combo = alpha.dot(cI);
+    const double size = std::abs(ck) + alpha.cwiseAbs().dot(cI.cwiseAbs());
+    if (!(std::abs(ck - combo) <= 1e-9 * (1.0 + size))) return false;
+  }
+  keep->assign(piv.begin(), piv.begin() + rank);
+  std::sort(keep->begin(), keep->end());
+  return true;
+}
+
+ConicProblem RestrictVariables(const ConicProblem& problem, const std::vector<int>& keep) {
+  ConicProblem out;
+  out.cones = problem.cones;
+  out.A0 = problem.A0;
+  out.c.resize(static_cast<Eigen::Index>(keep.size()));
+  out.A.reserve(keep.size());
+  for (size_t j = 0; j < keep.size(); ++j) {
+    out.c[static_cast<Eigen::Index>(j)] = problem.c[keep[j]];
+    out.A.push_back(problem.A[keep[j]]);
+  }
+  return out;
+}
+
+}  // namespace certigeo::sdp::internal

@@ -15,6 +15,8 @@ namespace certigeo::sdp {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Multiple of n eps |X|_F accepted below zero for the smallest eigenvalue of a block of X.
+constexpr double kEigRoundoffFactor = 16.0;
 
 BlockMatrix ZFromY(const ConicProblem& p, const Eigen::VectorXd& y) {
   BlockMatrix Z = BlockMatrix::Zeros(p.cones);
@@ -221,9 +223,19 @@ bool VerifyCertificate(const ConicProblem& p, const Solution& sol, const Setting
            ") exceed tolerance";
     return false;
   }
-  if (!(c.min_eig_X >= 0.0)) {
-    *why = "X is outside its cone (min eigenvalue " + std::to_string(c.min_eig_X) + ")";
-    return false;
+  // A computed eigenvalue is exact for some X + E with |E| <= c n eps |X| (backward stability
+  // of the symmetric eigensolver), so a smallest eigenvalue within that distance of zero is no
+  // evidence that X left its cone; anything below is.  (At a rank-deficient optimum the
+  // smallest eigenvalues of X are zero, and their computed values fall on either side.)
+  for (size_t k = 0; k < p.cones.size(); ++k) {
+    if (p.cones[k].kind == ConeKind::Zero) continue;
+    const double allowed = kEigRoundoffFactor * p.cones[k].dim *
+                           std::numeric_limits<double>::epsilon() * sol.X.blocks[k].norm();
+    if (!(c.block_min_eig_X[k] >= -allowed)) {
+      *why = "X is outside its cone (block " + std::to_string(k) + " min eigenvalue " +
+             std::to_string(c.block_min_eig_X[k]) + ")";
+      return false;
+    }
   }
   if (c.safe_lower_bound > c.primal_obj + tg * (1.0 + std::abs(c.primal_obj))) {
     *why = "safe lower bound exceeds the primal objective";

@@ -24,8 +24,9 @@ Certificate ComputeCertificate(const ConicProblem& problem, const Eigen::VectorX
 double RayResidual(const ConicProblem& problem, const Solution& solution);
 
 /// Re-derives the certificate of `solution` and checks that its status is justified:
-/// Solved/AlmostSolved need gap and residuals within the matching tier of `settings`, X and Z
-/// in their cones to a tolerance, and safe_lower_bound <= primal_obj + slack; infeasibility
+/// Solved/AlmostSolved need gap and residuals within the matching tier of `settings` (which
+/// bound Z's distance to its cone), X in its cone up to the eigensolver's round-off
+/// (16 n eps ||X_k||_F per block), and safe_lower_bound <= primal_obj + slack; infeasibility
 /// statuses need a valid normalized ray.  Returns false and explains in *why otherwise.
 bool VerifyCertificate(const ConicProblem& problem, const Solution& solution,
                        const Settings& settings, std::string* why);

@@ -37,7 +37,7 @@ struct CompiledBlock {
   Cone cone;
   std::vector<FlatEntry> flat;           ///< every coef's entries, in coef order
   std::vector<FlatEntry> flat_a0;        ///< A0's entries (var unused)
-  std::vector<BlockCoef> coefs;          ///< one per variable touching the block
+  std::vector<BlockCoef> coefs;          ///< one per variable touching the block, by var
   std::vector<Entry> a0;                 ///< A0 restricted to this block (upper triangle)
   double a0_norm = 0.0;
   // Vector cones: coefs as a dense (dim x coefs.size()) matrix, column j = coefs[j].

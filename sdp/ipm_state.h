@@ -45,7 +45,9 @@ struct IpmState {
   // Extended-precision refinement (small blocks only): scratch of max block order squared.
   std::vector<long double> ld_dz, ld_t, ld_dx;
   std::vector<long double> ld_dy, ld_best, ld_r, ld_schur;
+  std::vector<int> ld_live;  // PSD: indices of the columns of dz with a nonzero
   bool ld_refine = false;     // every cone block is small enough and there are no Zero blocks
+  int ld_schur_state = 0;     // long double Schur factor for this iterate: 0 none, 1 ok, -1 failed
   // Conjugate-gradient refinement of dy against the exact Schur operator.
   Eigen::VectorXd pcg_r, pcg_z, pcg_p, pcg_q, pcg_x;
   BlockMatrix op_in, op_out;

@@ -91,6 +91,7 @@ void IpmState::Allocate(const CompiledProblem& cp) {
   ld_t.assign(max_sq, 0.0L);
   ld_dx.assign(max_sq, 0.0L);
   ld_dy.assign(m, 0.0L);
+  ld_live.assign(max_sq, 0);  // PSD: indices of the nonzero columns of dz
   ld_best.assign(m, 0.0L);
   ld_r.assign(m, 0.0L);
   ld_schur.assign(ld_refine ? static_cast<size_t>(m) * m : 0, 0.0L);
@@ -236,6 +237,7 @@ void ApplyH(const CompiledBlock& block, BlockScaling* sc, const Eigen::MatrixXd&
 }  // namespace
 
 bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s) {
+  s->ld_schur_state = 0;  // predictor and corrector share one long double factor per iterate
   s->M.setZero();
   for (size_t k = 0; k < cp.blocks.size(); ++k) {
     const auto& block = cp.blocks[k];
@@ -469,7 +471,17 @@ void LongDoubleApply(const CompiledProblem& cp, IpmState* s, const long double* 
         long double* t = s->ld_t.data();
         const double* x = s->X.blocks[k].data();
         const double* zi = sc.Zinv.data();
+        // Columns of dz that are zero (most of them for a single A_j) give zero columns of t,
+        // which the second product skips.
+        int* live = s->ld_live.data();
+        int num_live = 0;
         for (int j = 0; j < n; ++j) {
+          bool nonzero = false;
+          for (int l = 0; l < n && !nonzero; ++l) nonzero = dz[l + j * n] != 0.0L;
+          if (nonzero) live[num_live++] = j;
+        }
+        for (int q = 0; q < num_live; ++q) {
+          const int j = live[q];
           for (int i = 0; i < n; ++i) {
             long double acc = 0.0L;
             for (int l = 0; l < n; ++l) acc += x[i + l * n] * dz[l + j * n];
@@ -479,7 +491,7 @@ void LongDoubleApply(const CompiledProblem& cp, IpmState* s, const long double* 
         for (int j = 0; j < n; ++j) {
           for (int i = 0; i < n; ++i) {
             long double acc = 0.0L;
-            for (int l = 0; l < n; ++l) acc += t[i + l * n] * zi[l + j * n];
+            for (int q = 0; q < num_live; ++q) acc += t[i + live[q] * n] * zi[live[q] + j * n];
             dx[i + j * n] = acc;
           }
         }
@@ -514,7 +526,20 @@ void LongDoubleApply(const CompiledProblem& cp, IpmState* s, const long double* 
         dzd[i] = static_cast<double>(dz[i]);
       }
     }
-    for (const auto& e : block.flat) out[e.var] += e.value * dx[e.offset];
+    if (unit >= 0) {
+      // One column of the symmetric Schur matrix: only rows i <= unit (coefs are in var order).
+      for (const auto& coef : block.coefs) {
+        if (coef.var > unit) break;
+        long double acc = 0.0L;
+        for (const auto& e : coef.upper) {
+          acc += e.value * (psd && e.row != e.col ? dx[e.row + e.col * n] + dx[e.col + e.row * n]
+                                                  : dx[psd ? e.row + e.col * n : e.row]);
+        }
+        out[coef.var] += acc;
+      }
+    } else {
+      for (const auto& e : block.flat) out[e.var] += e.value * dx[e.offset];
+    }
   }
   // out holds A(dx); the linear part has dx = -H(A'v).
   for (int i = 0; i < cp.m; ++i) out[i] = affine ? out[i] - s->rb[i] : -out[i];
@@ -562,16 +587,17 @@ double LongDoubleNewton(const CompiledProblem& cp, IpmState* s, double tol, doub
                         Eigen::VectorXd* dy, BlockMatrix* dX, BlockMatrix* dZ) {
   const int m = cp.m;
   long double* M = s->ld_schur.data();
-  for (int j = 0; j < m; ++j) {
-    LongDoubleApply(cp, s, nullptr, j, false, dX, dZ, M + static_cast<long>(j) * m);
-  }
-  for (int j = 0; j < m; ++j) {
-    for (int i = 0; i < j; ++i) {
-      const long double v = 0.5L * (M[i + j * m] + M[j + i * m]);
-      M[i + j * m] = M[j + i * m] = v;
+  if (s->ld_schur_state == 0) {
+    for (int j = 0; j < m; ++j) {
+      LongDoubleApply(cp, s, nullptr, j, false, dX, dZ, M + static_cast<long>(j) * m);
     }
+    // Column j holds rows i <= j; LdCholesky reads the lower triangle.
+    for (int j = 0; j < m; ++j) {
+      for (int i = 0; i < j; ++i) M[j + i * m] = M[i + j * m];
+    }
+    s->ld_schur_state = LdCholesky(M, m) ? 1 : -1;
   }
-  if (!LdCholesky(M, m)) return miss;
+  if (s->ld_schur_state < 0) return miss;
   long double* ldy = s->ld_dy.data();
   long double* kept = s->ld_best.data();
   long double* r = s->ld_r.data();

@@ -23,6 +23,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kNoRay = std::numeric_limits<double>::infinity();
+// Lower bound on sigma: kInfeasibleCentering * (relative infeasibility) / (relative mu).
+constexpr double kInfeasibleCentering = 0.1;
 
 double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
@@ -274,6 +276,15 @@ Solution Solver::Impl::Run() {
     const double expon = std::max(1.0, 3.0 * std::min(ax, az) * std::min(ax, az));
     double sigma = std::pow(std::clamp(mu_aff / mu, 0.0, 1.0), expon);
     if (cp.degree == 0) sigma = 0.0;
+    // Keep mu from running ahead of the infeasibility: once the relative complementarity is
+    // below kInfeasibleCentering times the residual, an accurate direction can no longer remove
+    // the residual before the iterates reach the boundary (SDPLIB hinf: mu fell 100x per
+    // iteration while the equality residual stayed put, and the X step then collapsed).
+    const double mu_rel = mu * cp.degree / (1.0 + std::abs(me.pobj) + std::abs(me.dobj));
+    const double infeasibility = std::max(me.pinf, me.dinf);
+    if (mu_rel > 0.0) {
+      sigma = std::max(sigma, std::min(1.0, kInfeasibleCentering * infeasibility / mu_rel));
+    }
     // Corrector.
     internal::FormComplementarityRhs(cp, &s, sigma * mu, true);
     internal::SolveNewton(cp, &s, &s.dy, &s.dX, &s.dZ);
@@ -285,7 +296,7 @@ Solution Solver::Impl::Run() {
     // In exact arithmetic c - A(X + a dX) = (1 - a) rb.  When round-off in the Newton solve
     // makes A(dX) miss rb by more than rb itself, a long step corrupts X's equality residual
     // (and with it the gap); shorten the X step until the residual at most doubles.
-    if (me.gap_rel < 1e-3) {
+    {
       internal::ApplyForward(cp, s.dX, &s.tmp_m);      // A(dX)
       const double floor = 0.5 * settings.tol_feas * (1.0 + cp.c_norm);
       const double limit = std::max(2.0 * s.rb.norm(), floor);
@@ -350,6 +361,7 @@ Solution Solver::Impl::Run() {
     // back inside, if the shorter step still meets the tolerances.
     const BlockMatrix X_end = s.X, Z_end = s.Z;
     const Eigen::VectorXd y_end = s.y;
+    const bool z_was_inside = sol.cert.min_eig_Z >= 0.0;
     bool inside = false;
     for (const double theta : {0.01, 0.1, 0.5}) {
       for (size_t k = 0; k < cp.blocks.size(); ++k) {
@@ -363,7 +375,9 @@ Solution Solver::Impl::Run() {
         continue;
       }
       export_point();
-      if (sol.cert.min_eig_X >= 0.0 && sol.cert.min_eig_Z >= 0.0) {
+      // Z = A'y - A0 may be outside by the dual residual itself, which no step length fixes:
+      // then only X is asked to move inside.
+      if (sol.cert.min_eig_X >= 0.0 && (sol.cert.min_eig_Z >= 0.0 || !z_was_inside)) {
         inside = true;
         break;
       }

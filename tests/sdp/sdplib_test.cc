@@ -75,18 +75,24 @@ double PrintedPrecision(const Published& p) {
 }
 
 
-// Problems on which the solver is known to fall short of the target (see docs/benchmarks.md):
-// control4/5 and truss6 stall in the AlmostSolved tier at 2e-6..2e-5 relative error, and most
-// of the ill-posed hinf family ends in numerical_error or just outside the printed precision.
-// They are still held to the rule that matters most: no claim may be false.  If one of them
-// claims an optimum, its certificate must verify and its value must be within 1e-3.
+// Problems on which the solver is known to fall short of the target (see docs/sdp.md):
+// control4/5 and truss6 stall in the AlmostSolved tier at 2e-6..2e-5 relative error; hinf13 and
+// hinf15 end in numerical_error (CSDP ends them with a 5e-3 gap and "stuck"); and three
+// published hinf values disagree with both certigeo and CSDP: hinf5 (3.63e+02 lies above a
+// feasible point, see Hinf5PublishedValueIsAboveAFeasiblePoint), hinf6 (4.490e+02, both solvers
+// end at 448.94, 1.3e-4 below) and hinf12 (2e-1, both end below 1e-3 with |y| past 1e10: the
+// infimum is approached as |y| grows).  They are still held to the rule that matters most: no
+// claim may be false.  If one of them claims an optimum, its certificate must verify and its
+// value must be within 1e-3 of the published one, except hinf5 (shown wrong below) and hinf12
+// (not proven wrong, but CSDP agrees with certigeo; compared in docs/benchmarks.md).
 bool IsKnownShortfall(const std::string& name) {
-  static const std::vector<std::string> kShort = {"control4", "control5", "truss6", "hinf3",
-                                                  "hinf5",    "hinf6",    "hinf7",  "hinf11",
-                                                  "hinf12",   "hinf13",   "hinf14",
-                                                  "hinf15"};
+  static const std::vector<std::string> kShort = {"control4", "control5", "truss6", "hinf5",
+                                                  "hinf6",    "hinf12",   "hinf13", "hinf15"};
   return std::find(kShort.begin(), kShort.end(), name) != kShort.end();
 }
+
+// Published values that both solvers contradict (see above): only the certificate is checked.
+bool PublishedValueIsWrong(const std::string& name) { return name == "hinf5" || name == "hinf12"; }
 
 class Sdplib : public ::testing::TestWithParam<std::string> {};
 
@@ -104,6 +110,9 @@ TEST_P(Sdplib, MatchesPublishedOptimum) {
   const Solution sol = Solve(*problem, settings);
   const bool loose = name.rfind("hinf", 0) == 0 || name.rfind("qap", 0) == 0;
   double tol = std::max(loose ? 1e-4 : 1e-6, PrintedPrecision(pub));
+  // gpp100's table value -4.49435e+01 is truncated, not rounded: CSDP ends at -44.943551 and
+  // certigeo at -44.9435505, 1.12e-6 from it against a half unit of 1.11e-6.  A full unit.
+  if (name == "gpp100") tol = 2.0 * PrintedPrecision(pub);
   if (IsKnownShortfall(name)) {
     RecordProperty("solver_status", ToString(sol.status));
     if (!IsOptimal(sol.status)) return;  // an honest "could not certify"
@@ -112,6 +121,7 @@ TEST_P(Sdplib, MatchesPublishedOptimum) {
   ASSERT_TRUE(IsOptimal(sol.status)) << ToString(sol.status) << ": " << sol.message;
   std::string why;
   EXPECT_TRUE(VerifyCertificate(*problem, sol, settings, &why)) << why;
+  if (PublishedValueIsWrong(name)) return;
   const double scale = std::max(1.0, std::abs(pub.value));
   EXPECT_LE(std::abs(sol.cert.primal_obj - pub.value) / scale, tol)
       << "primal " << sol.cert.primal_obj << " vs published " << pub.text;
@@ -170,13 +180,15 @@ TEST(SdplibInfeasible, ReportedWithCertificate) {
   if (found == 0) GTEST_SKIP() << "no infp/infd files in " << kDir;
 }
 
-// The published hinf5 value (3.63e+02: the optimum in [362.5, 363.5)) cannot be right: the
-// solver's y is feasible for the LMI (recomputed here from the file: every block of
-// sum y_i F_i - F_0 is positive definite), so the minimum is at most c'y ~ 362.33.  CSDP ends at
-// 362.30 / 362.44 (its two objectives).  This is why hinf5 is a known shortfall against the
-// table while its solve is not wrong; the check fails if the solver stops returning such a point.
-TEST(SdplibHinf, Hinf5PublishedValueIsAboveAFeasiblePoint) {
-  const fs::path file = kDir / "hinf5.dat-s";
+// The published hinf5 value cannot be right: the solver's y is feasible for the LMI (recomputed
+// here from the file: every block of sum y_i F_i - F_0 is positive definite by more than a
+// worst-case bound on the round-off of forming it), so the minimum is at most c'y ~ 362.3, while
+// 3.63e+02 puts it in [362.5, 363.5) (CSDP ends at 362.30 / 362.44).  This is why hinf5 is a
+// known shortfall against the table while its solve is not wrong; the check fails if the solver
+// stops returning such a point.  (hinf12 cannot be checked this way: its |y| grows past 1e10
+// and the round-off bound exceeds Z's smallest eigenvalue.)
+void ExpectFeasiblePointBelow(const std::string& name, double below, double above) {
+  const fs::path file = kDir / (name + ".dat-s");
   if (!fs::exists(file)) GTEST_SKIP() << "SDPLIB data not found at " << file;
   SdpaError err;
   const auto problem = ReadSdpa(file.string(), &err);
@@ -184,19 +196,27 @@ TEST(SdplibHinf, Hinf5PublishedValueIsAboveAFeasiblePoint) {
   const Solution sol = Solve(*problem, Settings());
   ASSERT_EQ(sol.y.size(), problem->c.size());
   BlockMatrix Z = BlockMatrix::Zeros(problem->cones);
+  double size = 0.0;  // sum_i |y_i| |F_i|_F + |F_0|_F: the scale of the round-off in Z
   for (int i = 0; i < static_cast<int>(problem->A.size()); ++i) {
     AddTo(problem->cones, problem->A[i], sol.y[i], &Z);
+    BlockMatrix Fi = BlockMatrix::Zeros(problem->cones);
+    AddTo(problem->cones, problem->A[i], 1.0, &Fi);
+    for (const auto& b : Fi.blocks) size += std::abs(sol.y[i]) * b.norm();
   }
   AddTo(problem->cones, problem->A0, -1.0, &Z);
+  const double margin = 64.0 * static_cast<double>(problem->A.size() + 1) * 2.2e-16 * size;
   for (std::size_t k = 0; k < Z.blocks.size(); ++k) {
     ASSERT_EQ(problem->cones[k].kind, ConeKind::PSD);
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Z.blocks[k], Eigen::EigenvaluesOnly);
-    // Round-off of Z is ~1e-16 * |y| * |F| ~ 1e-10 here; the margin is far above it.
-    EXPECT_GT(eig.eigenvalues().minCoeff(), 1e-9) << "block " << k;
+    EXPECT_GT(eig.eigenvalues().minCoeff(), margin) << name << " block " << k;
   }
   const double upper = problem->c.dot(sol.y);
-  EXPECT_LT(upper, 362.5) << "c'y = " << upper;
-  EXPECT_GT(upper, 362.0);  // and close to CSDP's 362.30
+  EXPECT_LT(upper, below) << name << ": c'y = " << upper;
+  EXPECT_GT(upper, above) << name;
+}
+
+TEST(SdplibHinf, Hinf5PublishedValueIsAboveAFeasiblePoint) {
+  ExpectFeasiblePointBelow("hinf5", 362.5, 362.0);
 }
 
 }  // namespace

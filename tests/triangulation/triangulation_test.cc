@@ -196,11 +196,13 @@ namespace certigeo::triangulation {
 namespace {
 
 // RTF solved by the interior-point method (no fast path) on a track whose relaxation optimum
-// is not unique: the solver's solution has rank > 1 (lambda2/lambda1 ~ 2e-5, above rank_tol),
-// yet the recovered point's lift is feasible and attains the bound, which certifies it.  The
-// cost must agree with the independent inlier-set route (auto).
+// is not unique: the solver's solution has rank > 1 (lambda2/lambda1 ~ 4e-4, far above
+// rank_tol), yet the recovered point's lift is feasible and attains the bound, which certifies
+// it.  The cost must agree with the independent inlier-set route (auto).  (Seed 5024, used
+// before, ended at lambda2/lambda1 ~ 2e-5 and became rank one by round-off after a solver change:
+// where the interior-point method lands on a non-unique optimal face is not part of the contract.)
 TEST(Triangulate, NonUniqueRelaxationOptimumIsCertifiedByThePointsLift) {
-  SyntheticTrack tr = MakeSyntheticTrack(4, 2, 1.0, 5024);
+  SyntheticTrack tr = MakeSyntheticTrack(4, 2, 1.0, 5020);
   const TriangulationResult rtf = SolveWith(tr.problem, Relaxation::RTF, /*fast=*/false);
   ASSERT_TRUE(rtf.certified) << rtf.message;
   EXPECT_NE(rtf.message.find("lift"), std::string::npos) << rtf.message;

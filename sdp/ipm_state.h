@@ -69,9 +69,12 @@ void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, Bl
 void FormComplementarityRhs(const CompiledProblem& cp, IpmState* s, double sigma_mu,
                             bool corrector);
 
-/// Largest steps keeping X + a dX and Z + a dZ in the cones (capped at 1e30).
+/// Largest steps keeping X + a dX and Z + a dZ in the cones (capped at 1e30).  With cap > 0 a
+/// PSD block whose X + cap dX (Z + cap dZ) has a Cholesky factor counts as allowing `cap`
+/// without its eigenvalue being computed: callers that use min(1, gamma * step) only need to
+/// know that the step is at least 1 / gamma.
 void MaxSteps(const CompiledProblem& cp, IpmState* s, const BlockMatrix& dX, const BlockMatrix& dZ,
-              double* alpha_x, double* alpha_z);
+              double cap, double* alpha_x, double* alpha_z);
 
 /// <X, Z> over the non-Zero blocks.
 double Complementarity(const CompiledProblem& cp, const BlockMatrix& X, const BlockMatrix& Z);

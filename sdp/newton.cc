@@ -21,6 +21,7 @@ constexpr int kLdRefineMaxDim = 40;
 constexpr int kLdRefineMaxVars = 400;
 // The long double solve runs when the double one misses A(dX) = rb by this fraction of |rb|.
 constexpr double kLdTrigger = 1e-3;
+constexpr double kLdFloor = 1e-11;
 }  // namespace
 
 void IpmState::Allocate(const CompiledProblem& cp) {
@@ -688,7 +689,10 @@ void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, Bl
         RecoverDirection(cp, s, *dy, dX, dZ);
         miss_double = miss_before;
       }
-      if (s->ld_refine && miss_double > kLdTrigger * target && miss_double > tol) {
+      // Only misses that matter: relative to |rb| (the step would not remove the residual) and
+      // to the data (below 1e-11 (1 + |c|) no tolerance a caller sets can tell).
+      if (s->ld_refine && miss_double > kLdTrigger * target &&
+          miss_double > kLdFloor * (1.0 + cp.c_norm)) {
         if (LongDoubleNewton(cp, s, tol, miss_double, dy, dX, dZ) >= miss_double) {
           RecoverDirection(cp, s, *dy, dX, dZ);  // LongDoubleNewton left scratch in dX, dZ
         }
@@ -721,7 +725,9 @@ double StepFromEigenvalue(double lmin) {
 }  // namespace
 
 void MaxSteps(const CompiledProblem& cp, IpmState* s, const BlockMatrix& dX, const BlockMatrix& dZ,
-              double* alpha_x, double* alpha_z) {
+              double cap, double* alpha_x, double* alpha_z) {
+  // Pass 0 (cap > 0): a PSD block with a Cholesky factor of X + cap dX allows at least `cap`;
+  // one factorization (n^3 / 3) replaces the congruence and the eigenvalue (~3 n^3).
   // Pass 1: exact steps of the vector cones and large PSD blocks; for small PSD blocks only
   // S = L^-1 D L^-T and cheap bounds on its smallest eigenvalue (Gershgorin from below, the
   // smallest diagonal entry from above), i.e. bounds lo <= step <= hi on the block's step.
@@ -731,29 +737,50 @@ void MaxSteps(const CompiledProblem& cp, IpmState* s, const BlockMatrix& dX, con
   double ax = 1e30;
   double az = 1e30;
   bool any_small = false;
+  auto allows_cap = [&](const Eigen::MatrixXd& V, const Eigen::MatrixXd& D, BlockScaling* sc,
+                        Eigen::MatrixXd* factor) {
+    if (!(cap > 0.0)) return false;
+    sc->work3 = V;
+    sc->work3.noalias() += cap * D;
+    return CholeskyLower(sc->work3, factor);
+  };
   for (size_t k = 0; k < cp.blocks.size(); ++k) {
     const auto& block = cp.blocks[k];
     auto& sc = s->scaling[k];
     switch (block.cone.kind) {
-      case ConeKind::PSD:
+      case ConeKind::PSD: {
+        const bool x_cap = allows_cap(s->X.blocks[k], dX.blocks[k], &sc, &sc.work1);
+        const bool z_cap = allows_cap(s->Z.blocks[k], dZ.blocks[k], &sc, &sc.work2);
+        if (x_cap) ax = std::min(ax, cap);
+        if (z_cap) az = std::min(az, cap);
         if (block.cone.dim >= kEigMinDim) {
-          ax = std::min(ax, MaxStepPsd(sc.LX, dX.blocks[k], &sc.work1, &sc.small_eig.eig,
-                                       &sc.eigws));
-          az = std::min(az, MaxStepPsd(sc.LZ, dZ.blocks[k], &sc.work1, &sc.small_eig.eig,
-                                       &sc.eigws));
+          if (!x_cap) {
+            ax = std::min(ax, MaxStepPsd(sc.LX, dX.blocks[k], &sc.work1, &sc.small_eig.eig,
+                                         &sc.eigws));
+          }
+          if (!z_cap) {
+            az = std::min(az, MaxStepPsd(sc.LZ, dZ.blocks[k], &sc.work1, &sc.small_eig.eig,
+                                         &sc.eigws));
+          }
         } else if (block.cone.dim > 0) {
           any_small = true;
           double lo = 0.0, hi = 0.0;
-          FormCongruenceSmall(sc.LX, dX.blocks[k], &sc.work1);
-          CongruenceBounds(sc.work1, &lo, &hi);
-          sc.step_lo_x = StepFromEigenvalue(lo);
-          ax = std::min(ax, StepFromEigenvalue(hi));
-          FormCongruenceSmall(sc.LZ, dZ.blocks[k], &sc.work2);
-          CongruenceBounds(sc.work2, &lo, &hi);
-          sc.step_lo_z = StepFromEigenvalue(lo);
-          az = std::min(az, StepFromEigenvalue(hi));
+          sc.step_lo_x = sc.step_lo_z = kInfStep;  // a capped side needs no eigenvalue
+          if (!x_cap) {
+            FormCongruenceSmall(sc.LX, dX.blocks[k], &sc.work1);
+            CongruenceBounds(sc.work1, &lo, &hi);
+            sc.step_lo_x = StepFromEigenvalue(lo);
+            ax = std::min(ax, StepFromEigenvalue(hi));
+          }
+          if (!z_cap) {
+            FormCongruenceSmall(sc.LZ, dZ.blocks[k], &sc.work2);
+            CongruenceBounds(sc.work2, &lo, &hi);
+            sc.step_lo_z = StepFromEigenvalue(lo);
+            az = std::min(az, StepFromEigenvalue(hi));
+          }
         }
         break;
+      }
       case ConeKind::Nonnegative:
         ax = std::min(ax, MaxStepNonnegative(s->X.blocks[k].col(0), dX.blocks[k].col(0)));
         az = std::min(az, MaxStepNonnegative(s->Z.blocks[k].col(0), dZ.blocks[k].col(0)));

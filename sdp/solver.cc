@@ -172,6 +172,7 @@ Solution Solver::Impl::Run() {
   std::string message = "iteration limit reached";
   double gamma = settings.step_fraction;
   double last_step_x = 0.0, last_step_z = 0.0, last_sigma = 0.0;
+  double last_infeasibility = std::numeric_limits<double>::infinity();
   int it = 0;
   for (; it <= settings.max_iter; ++it) {
     const Measures me = Measure();
@@ -262,7 +263,7 @@ Solution Solver::Impl::Run() {
     internal::FormComplementarityRhs(cp, &s, 0.0, false);
     internal::SolveNewton(cp, &s, &s.dy_aff, &s.dX_aff, &s.dZ_aff);
     double ax = 0.0, az = 0.0;
-    internal::MaxSteps(cp, &s, s.dX_aff, s.dZ_aff, &ax, &az);
+    internal::MaxSteps(cp, &s, s.dX_aff, s.dZ_aff, /*cap=*/1.0, &ax, &az);  // used as min(1, .)
     ax = std::min(1.0, ax);
     az = std::min(1.0, az);
     double mu_aff = 0.0;
@@ -276,19 +277,24 @@ Solution Solver::Impl::Run() {
     const double expon = std::max(1.0, 3.0 * std::min(ax, az) * std::min(ax, az));
     double sigma = std::pow(std::clamp(mu_aff / mu, 0.0, 1.0), expon);
     if (cp.degree == 0) sigma = 0.0;
-    // Keep mu from running ahead of the infeasibility: once the relative complementarity is
-    // below kInfeasibleCentering times the residual, an accurate direction can no longer remove
-    // the residual before the iterates reach the boundary (SDPLIB hinf: mu fell 100x per
-    // iteration while the equality residual stayed put, and the X step then collapsed).
+    // Keep mu from running ahead of a stalling infeasibility: once the relative complementarity
+    // is below kInfeasibleCentering times the residual, the residual can no longer be removed
+    // before the iterates reach the boundary (SDPLIB hinf: mu fell 100x per iteration while the
+    // equality residual stayed put, and the X step then collapsed).  Only while the residual
+    // falls less than 10x per iteration: with full steps it falls as fast as mu and needs no
+    // help (an unconditional floor cost orbsoc 1-2 extra iterations in the infeasible start).
     const double mu_rel = mu * cp.degree / (1.0 + std::abs(me.pobj) + std::abs(me.dobj));
     const double infeasibility = std::max(me.pinf, me.dinf);
-    if (mu_rel > 0.0) {
+    if (mu_rel > 0.0 && it > 0 && infeasibility > 0.1 * last_infeasibility) {
       sigma = std::max(sigma, std::min(1.0, kInfeasibleCentering * infeasibility / mu_rel));
     }
+    last_infeasibility = infeasibility;
     // Corrector.
     internal::FormComplementarityRhs(cp, &s, sigma * mu, true);
     internal::SolveNewton(cp, &s, &s.dy, &s.dX, &s.dZ);
-    internal::MaxSteps(cp, &s, s.dX, s.dZ, &ax, &az);
+    // gamma >= 0.9 below, so a step of 1 / 0.9 already gives min(1, gamma * step) = 1, and
+    // gamma itself is the same (0.995) whether the true step is 1 / 0.9 or larger.
+    internal::MaxSteps(cp, &s, s.dX, s.dZ, /*cap=*/1.0 / 0.9, &ax, &az);
     gamma = std::max(settings.step_fraction, 0.9 + 0.09 * std::min(ax, az));
     gamma = std::min(gamma, 0.995);
     double step_x = std::min(1.0, gamma * ax);

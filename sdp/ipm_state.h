@@ -47,6 +47,7 @@ struct IpmState {
   std::vector<long double> ld_dy, ld_best, ld_r, ld_schur;
   std::vector<int> ld_live;  // PSD: indices of the columns of dz with a nonzero
   bool ld_refine = false;     // every cone block is small enough and there are no Zero blocks
+  double ld_floor = 0.0;      // absolute miss |A(dX) - rb| below which the fallback never runs
   int ld_schur_state = 0;     // long double Schur factor for this iterate: 0 none, 1 ok, -1 failed
   // Conjugate-gradient refinement of dy against the exact Schur operator.
   Eigen::VectorXd pcg_r, pcg_z, pcg_p, pcg_q, pcg_x;

@@ -21,7 +21,6 @@ constexpr int kLdRefineMaxDim = 40;
 constexpr int kLdRefineMaxVars = 400;
 // The long double solve runs when the double one misses A(dX) = rb by this fraction of |rb|.
 constexpr double kLdTrigger = 1e-3;
-constexpr double kLdFloor = 1e-11;
 }  // namespace
 
 void IpmState::Allocate(const CompiledProblem& cp) {
@@ -690,9 +689,10 @@ void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, Bl
         miss_double = miss_before;
       }
       // Only misses that matter: relative to |rb| (the step would not remove the residual) and
-      // to the data (below 1e-11 (1 + |c|) no tolerance a caller sets can tell).
-      if (s->ld_refine && miss_double > kLdTrigger * target &&
-          miss_double > kLdFloor * (1.0 + cp.c_norm)) {
+      // to the tolerance (s->ld_floor, a tenth of the feasibility tolerance: a smaller miss
+      // cannot keep the solve from meeting it; healthy problems with a feasible X reach that
+      // round-off level and would pay for nothing).
+      if (s->ld_refine && miss_double > kLdTrigger * target && miss_double > s->ld_floor) {
         if (LongDoubleNewton(cp, s, tol, miss_double, dy, dX, dZ) >= miss_double) {
           RecoverDirection(cp, s, *dy, dX, dZ);  // LongDoubleNewton left scratch in dX, dZ
         }

@@ -253,6 +253,11 @@ Solution Solver::Impl::Run() {
       message = "iterates diverged without an infeasibility certificate";
       break;
     }
+    // A miss r in A(dX) = rb costs about |y| |r| in the gap and |r| in the residual; below a
+    // tenth of either tolerance the long double fallback of the Newton solve cannot help.
+    s.ld_floor = 0.1 * std::min(settings.tol_feas * (1.0 + cp.c_norm),
+                                settings.tol_gap_rel * (1.0 + std::abs(me.pobj) + std::abs(me.dobj)) /
+                                    std::max(1.0, s.y.norm()));
     if (!internal::FactorNewtonSystem(cp, &s)) {
       status = Status::NumericalError;
       message = "Schur complement not positive definite";

@@ -25,6 +25,7 @@ using Clock = std::chrono::steady_clock;
 constexpr double kNoRay = std::numeric_limits<double>::infinity();
 // Lower bound on sigma: kInfeasibleCentering * (relative infeasibility) / (relative mu).
 constexpr double kInfeasibleCentering = 0.1;
+constexpr double kCenteringGap = 0.9;  // ... applied once the relative gap is below this
 
 double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
@@ -288,9 +289,15 @@ Solution Solver::Impl::Run() {
     // equality residual stayed put, and the X step then collapsed).  Only while the residual
     // falls less than 10x per iteration: with full steps it falls as fast as mu and needs no
     // help (an unconditional floor cost orbsoc 1-2 extra iterations in the infeasible start).
+    // And not in the infeasible start, while the relative gap is still ~1: there the residual
+    // is large against mu by construction, and the floor forced pure centering steps (RTF
+    // relaxations: 1-3 more iterations).  The constants are set on SDPLIB hinf, whose outcome
+    // is sensitive to them (0.1 or 0.6 instead of 0.9 turns hinf5 or hinf11 into
+    // numerical_error); see docs/sdp.md.
     const double mu_rel = mu * cp.degree / (1.0 + std::abs(me.pobj) + std::abs(me.dobj));
     const double infeasibility = std::max(me.pinf, me.dinf);
-    if (mu_rel > 0.0 && it > 0 && infeasibility > 0.1 * last_infeasibility) {
+    if (mu_rel > 0.0 && it > 0 && me.gap_rel < kCenteringGap &&
+        infeasibility > 0.1 * last_infeasibility) {
       sigma = std::max(sigma, std::min(1.0, kInfeasibleCentering * infeasibility / mu_rel));
     }
     last_infeasibility = infeasibility;

@@ -227,10 +227,16 @@ bool VerifyCertificate(const ConicProblem& p, const Solution& sol, const Setting
   // of the symmetric eigensolver), so a smallest eigenvalue within that distance of zero is no
   // evidence that X left its cone; anything below is.  (At a rank-deficient optimum the
   // smallest eigenvalues of X are zero, and their computed values fall on either side.)
+  // For a second-order cone x0 - |x1| has an error of a few eps |x|; Nonnegative entries are
+  // exact.
   for (size_t k = 0; k < p.cones.size(); ++k) {
-    if (p.cones[k].kind == ConeKind::Zero) continue;
-    const double allowed = kEigRoundoffFactor * p.cones[k].dim *
-                           std::numeric_limits<double>::epsilon() * sol.X.blocks[k].norm();
+    const ConeKind kind = p.cones[k].kind;
+    if (kind == ConeKind::Zero) continue;
+    const double eps = std::numeric_limits<double>::epsilon();
+    const double allowed =
+        kind == ConeKind::PSD          ? kEigRoundoffFactor * p.cones[k].dim * eps * sol.X.blocks[k].norm()
+        : kind == ConeKind::SecondOrder ? 4.0 * eps * sol.X.blocks[k].norm()
+                                        : 0.0;
     if (!(c.block_min_eig_X[k] >= -allowed)) {
       *why = "X is outside its cone (block " + std::to_string(k) + " min eigenvalue " +
              std::to_string(c.block_min_eig_X[k]) + ")";

@@ -111,7 +111,8 @@ CompiledProblem Compile(const ConicProblem& problem) {
       }
       const size_t nc = block.coefs.size();
       block.schur_offset.clear();
-      for (size_t q = 0; q < nc; ++q) {
+      // Zero blocks enter the Schur system through Bz, not through these offsets.
+      for (size_t q = 0; q < nc && block.cone.kind != ConeKind::Zero; ++q) {
         for (size_t p = 0; p <= q; ++p) {
           const long a = std::min(block.coefs[p].var, block.coefs[q].var);
           const long b = std::max(block.coefs[p].var, block.coefs[q].var);

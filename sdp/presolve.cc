@@ -42,7 +42,7 @@ bool FindIndependentConstraints(const ConicProblem& problem, std::vector<int>* k
   const int m = problem.num_vars();
   long dim = 0;
   const Eigen::SparseMatrix<double> S = SvecRows(problem, &dim);
-  if (m == 0 || (m > kPresolveMaxVars && m <= dim)) return false;
+  if (m == 0 || (m > kPresolveMaxVars && m <= dim) || m > kPresolveMaxDependentVars) return false;
   Eigen::MatrixXd G = Eigen::MatrixXd(S * S.transpose());
   // Pivoted Cholesky, G(piv, piv) = L L': stop when the largest remaining pivot is negligible.
   std::vector<int> piv(m);
@@ -74,7 +74,7 @@ bool FindIndependentConstraints(const ConicProblem& problem, std::vector<int>* k
   }
   if (rank == m) return false;
   // Consistency: c_k = alpha' c_I where A_k = sum alpha_j A_j over the independent set I.
-  // L11 alpha_hat = L21(k, :)' gives alpha in the basis of the factor: alpha = L11^-T L21(k,:)'.
+  // G_kI = alpha' L11 L11' and G_kI = L21(k, :) L11', so L11' alpha = L21(k, :)'.
   const Eigen::MatrixXd L11 = G.topLeftCorner(rank, rank).triangularView<Eigen::Lower>();
   Eigen::VectorXd cI(rank);
   for (int j = 0; j < rank; ++j) cI[j] = problem.c[piv[j]];

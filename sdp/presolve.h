@@ -18,6 +18,8 @@ namespace certigeo::sdp::internal {
 /// matrix of the A_i); larger ones only when m exceeds the dimension of the cone product, where
 /// dependence is certain.
 constexpr int kPresolveMaxVars = 200;
+/// ... and never beyond this many (the dense Gram matrix and its factorization are O(m^2), O(m^3)).
+constexpr int kPresolveMaxDependentVars = 3000;
 
 /// Finds a maximal independent subset of the A_i (in their original order) when the dependent
 /// ones are consistent; returns false when nothing is to be removed (independent, inconsistent,

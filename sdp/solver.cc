@@ -67,6 +67,7 @@ struct Solver::Impl {
   BlockMatrix best_X, best_Z;
   BlockMatrix neg_a0;   // -A0 (dense), built once in Setup() for the dual ray test
 
+  void Prepare();  // compiles the (reduced or full) problem and sizes the workspaces
   void InitialPoint();
   Measures Measure();
   bool PrimalInfeasibleRay(const Measures& me, double* residual);
@@ -297,7 +298,7 @@ Solution Solver::Impl::Run() {
     const double mu_rel = mu * cp.degree / (1.0 + std::abs(me.pobj) + std::abs(me.dobj));
     const double infeasibility = std::max(me.pinf, me.dinf);
     if (mu_rel > 0.0 && it > 0 && me.gap_rel < kCenteringGap &&
-        infeasibility > 0.1 * last_infeasibility) {
+        infeasibility > settings.tol_feas && infeasibility > 0.1 * last_infeasibility) {
       sigma = std::max(sigma, std::min(1.0, kInfeasibleCentering * infeasibility / mu_rel));
     }
     last_infeasibility = infeasibility;
@@ -425,12 +426,16 @@ bool Solver::Setup(const ConicProblem& problem, const Settings& settings, std::s
   impl_->settings = settings;
   impl_->presolved = internal::FindIndependentConstraints(problem, &impl_->keep);
   if (impl_->presolved) impl_->reduced = internal::RestrictVariables(problem, impl_->keep);
-  impl_->cp = internal::Compile(impl_->presolved ? impl_->reduced : problem);
-  impl_->s.Allocate(impl_->cp);
-  impl_->neg_a0 = impl_->s.T;  // block shapes; s.y is zero after Allocate()
-  internal::ApplyAdjoint(impl_->cp, impl_->s.y, &impl_->neg_a0);
+  impl_->Prepare();
   (void)Seconds(start);
   return true;
+}
+
+void Solver::Impl::Prepare() {
+  cp = internal::Compile(presolved ? reduced : *problem);
+  s.Allocate(cp);
+  neg_a0 = s.T;  // block shapes; s.y is zero after Allocate()
+  internal::ApplyAdjoint(cp, s.y, &neg_a0);
 }
 
 Solution Solver::Solve() {
@@ -440,7 +445,25 @@ Solution Solver::Solve() {
     sol.message = "Solve() called before a successful Setup()";
     return sol;
   }
-  return impl_->Run();
+  Solution sol = impl_->Run();
+  if (impl_->presolved && IsOptimal(sol.status)) {
+    // The dropped constraints are met only as well as the presolve's dependence test allows
+    // (nearly dependent ones pass it): if the full problem's residual misses the tier, solve
+    // the full problem instead.
+    const bool solved = sol.status == Status::Solved;
+    const double tf = solved ? impl_->settings.tol_feas : impl_->settings.reduced_tol_feas;
+    if (!(sol.cert.res_dual <= tf)) {
+      impl_->presolved = false;
+      impl_->Prepare();
+      const double first_s = sol.time.solve_s;
+      sol = impl_->Run();
+      sol.time.solve_s += first_s;
+      sol.message += " (presolve undone: the removed constraints missed the tolerance)";
+      impl_->presolved = true;  // the next Solve() of this Setup() starts the same way
+      impl_->Prepare();
+    }
+  }
+  return sol;
 }
 
 Solution Solve(const ConicProblem& problem, const Settings& settings) {

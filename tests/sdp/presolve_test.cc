@@ -62,5 +62,37 @@ TEST(Presolve, InconsistentDependentConstraintIsInfeasible) {
   EXPECT_EQ(sol.status, Status::DualInfeasible) << ToString(sol.status) << ": " << sol.message;
 }
 
+TEST(Presolve, NearlyDependentConstraintIsSolvedInFull) {
+  // A3 = 2 A1 - A2 + delta E3: the dependence test passes it (pivot ~ delta^2 below 1e-12 of
+  // the largest) and c3 is the least-squares combination of c1, c2, so the consistency test
+  // passes too; but the reduced problem's X misses <A3, X> = c3 by ~delta |X|, above the
+  // tolerance, so the full problem must be solved.
+  const double delta = 2e-6;
+  SparseBlockMatrix C, A1, A2, A3;
+  C.Add(0, 0, 0, 2.0);
+  C.Add(0, 0, 2, -1.0);
+  C.Add(0, 1, 1, 1.5);
+  C.Add(0, 2, 2, 3.0);
+  for (int i = 0; i < 3; ++i) A1.Add(0, i, i, 1.0);
+  A2.Add(0, 0, 1, 0.5);
+  for (int i = 0; i < 3; ++i) A3.Add(0, i, i, 2.0);
+  A3.Add(0, 0, 1, -0.5);
+  A3.Add(0, 2, 2, delta);
+  // Least-squares alpha with A3 ~ alpha1 A1 + alpha2 A2 (trace inner products; A1, A2 are
+  // orthogonal): alpha1 = <A3, A1> / <A1, A1>, alpha2 = <A3, A2> / <A2, A2>.
+  const double alpha1 = (6.0 + delta) / 3.0, alpha2 = -1.0;
+  Eigen::VectorXd b(3);
+  b << 1.0, 0.1, alpha1 * 1.0 + alpha2 * 0.1;
+  const ConicProblem p = FromStandardForm({{ConeKind::PSD, 3}}, C, {A1, A2, A3}, b);
+  std::vector<int> keep;
+  ASSERT_TRUE(internal::FindIndependentConstraints(p, &keep)) << "the test's premise";
+  ASSERT_EQ(keep.size(), 2u);
+  const Solution sol = Solve(p);
+  ASSERT_TRUE(IsOptimal(sol.status)) << sol.message;
+  EXPECT_NE(sol.message.find("presolve undone"), std::string::npos) << sol.message;
+  std::string why;
+  EXPECT_TRUE(VerifyCertificate(p, sol, Settings(), &why)) << why;
+}
+
 }  // namespace
 }  // namespace certigeo::sdp

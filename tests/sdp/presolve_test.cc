@@ -10,8 +10,9 @@ namespace certigeo::sdp {
 namespace {
 
 // min <C, X> over a 3x3 PSD block with tr(X) = 1, X_01 = 0.1 and a third constraint that is
-// twice the first minus the second (consistent when its right-hand side is 2 * 1 - 0.1).
-ConicProblem DependentProblem(double third_rhs) {
+// twice the first minus the second (consistent when its right-hand side is 2 * 1 - 0.1), plus
+// `delta` at (2, 2) (nearly dependent when delta is tiny but nonzero).
+ConicProblem DependentProblem(double third_rhs, double delta = 0.0) {
   SparseBlockMatrix C, A1, A2, A3;
   C.Add(0, 0, 0, 2.0);
   C.Add(0, 0, 2, -1.0);
@@ -21,6 +22,7 @@ ConicProblem DependentProblem(double third_rhs) {
   A2.Add(0, 0, 1, 0.5);  // <A2, X> = X_01 (both triangles)
   for (int i = 0; i < 3; ++i) A3.Add(0, i, i, 2.0);
   A3.Add(0, 0, 1, -0.5);  // A3 = 2 A1 - A2
+  if (delta != 0.0) A3.Add(0, 2, 2, delta);
   Eigen::VectorXd b(3);
   b << 1.0, 0.1, third_rhs;
   return FromStandardForm({{ConeKind::PSD, 3}}, C, {A1, A2, A3}, b);
@@ -68,22 +70,10 @@ TEST(Presolve, NearlyDependentConstraintIsSolvedInFull) {
   // passes too; but the reduced problem's X misses <A3, X> = c3 by ~delta |X|, above the
   // tolerance, so the full problem must be solved.
   const double delta = 2e-6;
-  SparseBlockMatrix C, A1, A2, A3;
-  C.Add(0, 0, 0, 2.0);
-  C.Add(0, 0, 2, -1.0);
-  C.Add(0, 1, 1, 1.5);
-  C.Add(0, 2, 2, 3.0);
-  for (int i = 0; i < 3; ++i) A1.Add(0, i, i, 1.0);
-  A2.Add(0, 0, 1, 0.5);
-  for (int i = 0; i < 3; ++i) A3.Add(0, i, i, 2.0);
-  A3.Add(0, 0, 1, -0.5);
-  A3.Add(0, 2, 2, delta);
   // Least-squares alpha with A3 ~ alpha1 A1 + alpha2 A2 (trace inner products; A1, A2 are
   // orthogonal): alpha1 = <A3, A1> / <A1, A1>, alpha2 = <A3, A2> / <A2, A2>.
   const double alpha1 = (6.0 + delta) / 3.0, alpha2 = -1.0;
-  Eigen::VectorXd b(3);
-  b << 1.0, 0.1, alpha1 * 1.0 + alpha2 * 0.1;
-  const ConicProblem p = FromStandardForm({{ConeKind::PSD, 3}}, C, {A1, A2, A3}, b);
+  const ConicProblem p = DependentProblem(alpha1 * 1.0 + alpha2 * 0.1, delta);
   std::vector<int> keep;
   ASSERT_TRUE(internal::FindIndependentConstraints(p, &keep)) << "the test's premise";
   ASSERT_EQ(keep.size(), 2u);

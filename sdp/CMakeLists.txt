@@ -11,6 +11,7 @@ add_library(certigeo_sdp
   schur.cc
   newton.cc
   presolve.cc
+  svec.cc
   solver.cc
 )
 certigeo_library(certigeo_sdp)

@@ -10,6 +10,8 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
+#include "sdp/svec.h"
+
 namespace certigeo::sdp {
 
 namespace {
@@ -74,25 +76,7 @@ void BlockCone(const Cone& cone, const Eigen::MatrixXd& B, bool is_x, double* mi
 bool RepairEqualities(const ConicProblem& p, const BlockMatrix& X, const Eigen::VectorXd& r,
                       BlockMatrix* repaired) {
   const int m = p.num_vars();
-  std::vector<long> offset(p.cones.size() + 1, 0);
-  for (size_t k = 0; k < p.cones.size(); ++k) {
-    const long n = p.cones[k].dim;
-    offset[k + 1] = offset[k] + (p.cones[k].kind == ConeKind::PSD ? n * (n + 1) / 2 : n);
-  }
-  std::vector<Eigen::Triplet<double>> trip;
-  for (int i = 0; i < m; ++i) {
-    for (const auto& part : p.A[i].parts) {
-      const bool psd = p.cones[part.block].kind == ConeKind::PSD;
-      for (const auto& e : part.entries) {
-        const int lo = std::min(e.row, e.col), hi = std::max(e.row, e.col);
-        const long idx = psd ? offset[part.block] + static_cast<long>(hi) * (hi + 1) / 2 + lo
-                             : offset[part.block] + e.row;
-        trip.emplace_back(i, idx, psd && lo != hi ? std::sqrt(2.0) * e.value : e.value);
-      }
-    }
-  }
-  Eigen::SparseMatrix<double> S(m, offset.back());
-  S.setFromTriplets(trip.begin(), trip.end());
+  const Eigen::SparseMatrix<double> S = internal::SvecConstraintRows(p);
   Eigen::SparseMatrix<double> gram = S * S.transpose();
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(gram);
   if (ldlt.info() != Eigen::Success) return false;

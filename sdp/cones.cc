@@ -274,23 +274,6 @@ void SocApplyWinv(const SocScaling& s, const Eigen::Ref<const Eigen::VectorXd>& 
   out.tail(n - 1) = (-2.0 * jwv * s.w.tail(n - 1) + v.tail(n - 1)) / s.eta;
 }
 
-void SocWinvSquared(const SocScaling& s, Eigen::MatrixXd* out) {
-  const Eigen::Index n = s.w.size();
-  // W^-1 = (1/eta)(2 u u' - J) with u = J w; its square is (1/eta^2)(4 u u' (u'u) - 2 (u u'J +
-  // J u u') + I).  Formed directly; n is small for the cones this solver sees.
-  Eigen::VectorXd u = -s.w;
-  u[0] = s.w[0];
-  Eigen::MatrixXd& W = *out;
-  W.resize(n, n);
-  const double uu = u.squaredNorm();
-  Eigen::VectorXd ju = u;  // J u
-  ju.tail(n - 1) *= -1.0;
-  W.noalias() = (4.0 * uu) * (u * u.transpose());
-  W.noalias() -= 2.0 * (u * ju.transpose() + ju * u.transpose());
-  W.diagonal().array() += 1.0;
-  W /= s.eta * s.eta;
-}
-
 void SocWinvSquaredFactors(const SocScaling& s, Eigen::VectorXd* u, double* inv_eta2) {
   const Eigen::Index n = s.w.size();
   if (u->size() != n) u->resize(n);

@@ -80,8 +80,6 @@ void SocApplyW(const SocScaling& s, const Eigen::Ref<const Eigen::VectorXd>& v,
 /// out = W^-1 v.
 void SocApplyWinv(const SocScaling& s, const Eigen::Ref<const Eigen::VectorXd>& v,
                   Eigen::Ref<Eigen::VectorXd> out);
-/// Dense W^-2 (dim x dim), the second-order-cone block of the Schur complement.
-void SocWinvSquared(const SocScaling& s, Eigen::MatrixXd* out);
 /// W^-2 = (2 u u' - J) * inv_eta2 with u = J (w o w): W = eta P(w), so W^2 = eta^2 P(w o w)
 /// and P(v)^-1 = P(J v) for det v = 1.  *u is resized only if needed.
 void SocWinvSquaredFactors(const SocScaling& s, Eigen::VectorXd* u, double* inv_eta2);

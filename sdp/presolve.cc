@@ -6,43 +6,15 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "sdp/svec.h"
+
 namespace certigeo::sdp::internal {
-
-namespace {
-
-// Rows = variables, columns = the entries of the symmetric cone product in svec order
-// (off-diagonal PSD entries scaled by sqrt 2), so S S' is the trace inner product of the A_i.
-Eigen::SparseMatrix<double> SvecRows(const ConicProblem& p, long* cols) {
-  std::vector<long> offset(p.cones.size() + 1, 0);
-  for (size_t k = 0; k < p.cones.size(); ++k) {
-    const long n = p.cones[k].dim;
-    offset[k + 1] = offset[k] + (p.cones[k].kind == ConeKind::PSD ? n * (n + 1) / 2 : n);
-  }
-  std::vector<Eigen::Triplet<double>> trip;
-  for (int i = 0; i < p.num_vars(); ++i) {
-    for (const auto& part : p.A[i].parts) {
-      const bool psd = p.cones[part.block].kind == ConeKind::PSD;
-      for (const auto& e : part.entries) {
-        const long lo = std::min(e.row, e.col), hi = std::max(e.row, e.col);
-        const long idx = psd ? offset[part.block] + hi * (hi + 1) / 2 + lo
-                             : offset[part.block] + e.row;
-        trip.emplace_back(i, idx, psd && lo != hi ? std::sqrt(2.0) * e.value : e.value);
-      }
-    }
-  }
-  *cols = offset.back();
-  Eigen::SparseMatrix<double> S(p.num_vars(), offset.back());
-  S.setFromTriplets(trip.begin(), trip.end());
-  return S;
-}
-
-}  // namespace
 
 bool FindIndependentConstraints(const ConicProblem& problem, std::vector<int>* keep) {
   const int m = problem.num_vars();
-  long dim = 0;
-  const Eigen::SparseMatrix<double> S = SvecRows(problem, &dim);
+  const long dim = SvecDimension(problem.cones);
   if (m == 0 || (m > kPresolveMaxVars && m <= dim) || m > kPresolveMaxDependentVars) return false;
+  const Eigen::SparseMatrix<double> S = SvecConstraintRows(problem);
   Eigen::MatrixXd G = Eigen::MatrixXd(S * S.transpose());
   // Pivoted Cholesky, G(piv, piv) = L L': stop when the largest remaining pivot is negligible.
   std::vector<int> piv(m);

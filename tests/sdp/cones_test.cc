@@ -101,13 +101,11 @@ TEST(Cones, NesterovToddScalingIdentities) {
     EXPECT_LT((wx - s.lambda).norm(), 1e-10 * (1.0 + wx.norm()));
     SocApplyWinv(s, wx, back);
     EXPECT_LT((back - x).norm(), 1e-10 * (1.0 + x.norm())) << "W^-1 W = I";
-    Eigen::MatrixXd H;
-    SocWinvSquared(s, &H);
     Eigen::VectorXd t1(n), t2(n);
     SocApplyWinv(s, z, t1);
     SocApplyWinv(s, t1, t2);
-    EXPECT_LT((H * z - t2).norm(), 1e-9 * (1.0 + t2.norm())) << "W^-2 dense form";
-    // The low-rank form the Schur complement and the Newton solves use.
+    // W^-2 in the low-rank form the Schur complement and the Newton solves use, against W^-1
+    // applied twice.
     Eigen::VectorXd u, t3(n);
     double inv_eta2 = 0.0;
     SocWinvSquaredFactors(s, &u, &inv_eta2);

@@ -30,6 +30,8 @@ struct BlockScaling {
 struct IpmState {
   Eigen::VectorXd y, dy, dy_aff;
   BlockMatrix X, Z, dX, dZ, dX_aff, dZ_aff, Rz, G, T;
+  BlockMatrix HRz;             // H(Rz) of the current iterate (valid once hrz_valid)
+  bool hrz_valid = false;
   std::vector<BlockScaling> scaling;
 
   Eigen::MatrixXd M;          // Schur complement (upper), factored in place

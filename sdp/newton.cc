@@ -27,7 +27,7 @@ void IpmState::Allocate(const CompiledProblem& cp) {
   const int m = cp.m;
   std::vector<Cone> cones;
   for (const auto& b : cp.blocks) cones.push_back(b.cone);
-  for (BlockMatrix* bm : {&X, &Z, &dX, &dZ, &dX_aff, &dZ_aff, &Rz, &G, &T, &op_in, &op_out}) {
+  for (BlockMatrix* bm : {&X, &Z, &dX, &dZ, &dX_aff, &dZ_aff, &Rz, &HRz, &G, &T, &op_in, &op_out}) {
     *bm = BlockMatrix::Zeros(cones);
   }
   y = dy = dy_aff = Eigen::VectorXd::Zero(m);
@@ -238,6 +238,7 @@ void ApplyH(const CompiledBlock& block, BlockScaling* sc, const Eigen::MatrixXd&
 
 bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s) {
   s->ld_schur_state = 0;  // predictor and corrector share one long double factor per iterate
+  s->hrz_valid = false;   // ... and one H(Rz)
   s->M.setZero();
   for (size_t k = 0; k < cp.blocks.size(); ++k) {
     const auto& block = cp.blocks[k];
@@ -624,16 +625,20 @@ double LongDoubleNewton(const CompiledProblem& cp, IpmState* s, double tol, doub
 
 void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, BlockMatrix* dX,
                  BlockMatrix* dZ) {
-  // T = G - H(Rz) on cone blocks; r1 = A(T) - rb.
+  // T = G - H(Rz) on cone blocks; r1 = A(T) - rb.  H(Rz) is the same for the predictor and the
+  // corrector of one iterate.
   for (size_t k = 0; k < cp.blocks.size(); ++k) {
     const auto& block = cp.blocks[k];
     if (block.cone.kind == ConeKind::Zero) {
       s->T.blocks[k].setZero();
       continue;
     }
-    ApplyH(block, &s->scaling[k], s->X.blocks[k], s->Rz.blocks[k], &dX->blocks[k]);
-    s->T.blocks[k] = s->G.blocks[k] - dX->blocks[k];
+    if (!s->hrz_valid) {
+      ApplyH(block, &s->scaling[k], s->X.blocks[k], s->Rz.blocks[k], &s->HRz.blocks[k]);
+    }
+    s->T.blocks[k] = s->G.blocks[k] - s->HRz.blocks[k];
   }
+  s->hrz_valid = true;
   ApplyForward(cp, s->T, &s->r1);
   s->r1 -= s->rb;
   for (size_t k = 0; k < cp.blocks.size(); ++k) {

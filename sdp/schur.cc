@@ -89,6 +89,29 @@ void FormDenseProductSmall(const BlockCoef& coef, const double* X, const double*
   }
 }
 
+// M_pq += <A_p, X A_q Z^-1> for the entrywise coefs p <= q, from the k x n panels xa (X A_q on
+// the columns of A_q) and zc (those rows of Z^-1).  K > 0 fixes k at compile time: the k-term
+// dots are then unrolled (same summation order, so the same result as K = 0).
+template <int K>
+void SparsePairs(const std::vector<BlockCoef>& coefs, size_t q, const double* xa,
+                 const double* zc, int k_runtime, Eigen::MatrixXd* M) {
+  const int k = K > 0 ? K : k_runtime;
+  const int var_q = coefs[q].var;
+  for (size_t p = 0; p <= q; ++p) {
+    const BlockCoef& cp = coefs[p];
+    if (cp.dense_schur) continue;
+    double s = 0.0;
+    for (const auto& ep : cp.full) {
+      const double* u = xa + ep.row * k;
+      const double* w = zc + ep.col * k;
+      double d = 0.0;
+      for (int j = 0; j < k; ++j) d += u[j] * w[j];
+      s += ep.value * d;
+    }
+    AddUpper(M, cp.var, var_q, s);
+  }
+}
+
 }  // namespace
 
 void AddPsdSchur(const CompiledBlock& block, const Eigen::MatrixXd& X, const Eigen::MatrixXd& Zinv,
@@ -126,21 +149,31 @@ void AddPsdSchur(const CompiledBlock& block, const Eigen::MatrixXd& X, const Eig
       // M_pq = sum_{(a,b,v) in A_p} v XA(:, a) . Zc(:, b): k flops per entry of A_p instead of
       // nnz(A_q).  Both k x n panels live in the top rows of the n x n scratch matrices, so
       // every column is a contiguous k-vector.
-      const Eigen::Index k = static_cast<Eigen::Index>(cq.cols.size());
-      auto XA = work->topRows(k);
-      auto Zc = work2->topRows(k);
-      XA.setZero();
+      // Raw arrays: at these sizes (k <= 2 nnz, often 2-6) Eigen's dynamic-size dot costs more
+      // in dispatch than in flops.
+      const int k = static_cast<int>(cq.cols.size());
+      const int n = static_cast<int>(X.rows());
+      double* xa = work->data();
+      double* zc = work2->data();
+      std::fill(xa, xa + static_cast<std::ptrdiff_t>(k) * n, 0.0);
       for (size_t t = 0; t < cq.full.size(); ++t) {
         const auto& e = cq.full[t];
-        XA.row(cq.col_slot[t]) += e.value * X.col(e.row).transpose();   // X symmetric
+        const double* xcol = X.data() + static_cast<std::ptrdiff_t>(e.row) * n;  // X symmetric
+        double* out = xa + cq.col_slot[t];
+        for (int a = 0; a < n; ++a) out[a * k] += e.value * xcol[a];
       }
-      for (Eigen::Index j = 0; j < k; ++j) Zc.row(j) = Zinv.col(cq.cols[j]).transpose();
-      for (size_t p = 0; p <= q; ++p) {
-        const BlockCoef& cp = coefs[p];
-        if (cp.dense_schur) continue;
-        double s = 0.0;
-        for (const auto& ep : cp.full) s += ep.value * XA.col(ep.row).dot(Zc.col(ep.col));
-        AddUpper(M, cp.var, cq.var, s);
+      for (int j = 0; j < k; ++j) {
+        const double* zcol = Zinv.data() + static_cast<std::ptrdiff_t>(cq.cols[j]) * n;
+        for (int b = 0; b < n; ++b) zc[j + b * k] = zcol[b];
+      }
+      switch (k) {
+        case 1: SparsePairs<1>(coefs, q, xa, zc, k, M); break;
+        case 2: SparsePairs<2>(coefs, q, xa, zc, k, M); break;
+        case 3: SparsePairs<3>(coefs, q, xa, zc, k, M); break;
+        case 4: SparsePairs<4>(coefs, q, xa, zc, k, M); break;
+        case 5: SparsePairs<5>(coefs, q, xa, zc, k, M); break;
+        case 6: SparsePairs<6>(coefs, q, xa, zc, k, M); break;
+        default: SparsePairs<0>(coefs, q, xa, zc, k, M); break;
       }
     }
   }

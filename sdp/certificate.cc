@@ -17,6 +17,7 @@ namespace certigeo::sdp {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kEps = std::numeric_limits<double>::epsilon();
 // Multiple of n eps |X|_F accepted below zero for the smallest eigenvalue of a block of X.
 constexpr double kEigRoundoffFactor = 16.0;
 
@@ -71,6 +72,162 @@ void BlockCone(const Cone& cone, const Eigen::MatrixXd& B, bool is_x, double* mi
   }
 }
 
+// Rounding-error bounds.  A sum of t products computed in floating point is within
+// gamma(t) = t eps / (1 - t eps) of the exact sum, relative to the sum of the absolute values of
+// its terms (Higham, Accuracy and Stability of Numerical Algorithms, 3.1).
+double Gamma(double t) {
+  const double te = t * kEps;
+  return te / (1.0 - te);
+}
+
+// Z(y) = sum y_i A_i - A0 as it is computed (ZFromY), and what rounding can hide in it: per
+// block the entrywise |A0| + sum |y_i| |A_i| and the number of terms an entry may sum.
+struct ZWithError {
+  BlockMatrix Z, abs;
+  std::vector<double> terms;
+};
+
+ZWithError ZFromYWithError(const ConicProblem& p, const Eigen::VectorXd& y) {
+  ZWithError out;
+  out.Z = ZFromY(p, y);
+  out.abs = BlockMatrix::Zeros(p.cones);
+  out.terms.assign(p.cones.size(), 1.0);  // the A0 term
+  auto add_abs = [&](const SparseBlockMatrix& S, double w) {
+    for (const auto& part : S.parts) {
+      Eigen::MatrixXd& B = out.abs.blocks[part.block];
+      out.terms[part.block] += 1.0;
+      const bool psd = p.cones[part.block].kind == ConeKind::PSD;
+      for (const auto& e : part.entries) {
+        const double v = std::abs(w * e.value);
+        if (psd) {
+          B(e.row, e.col) += v;
+          if (e.row != e.col) B(e.col, e.row) += v;
+        } else {
+          B(e.row, 0) += v;
+        }
+      }
+    }
+  };
+  add_abs(p.A0, 1.0);
+  for (int i = 0; i < p.num_vars(); ++i) add_abs(p.A[i], y[i]);
+  return out;
+}
+
+// A lower bound, valid despite rounding, on the cone "eigenvalue" (PSD: lambda_min; SOC:
+// x0 - |x1|; Nonnegative: min entry) of the exact matrix that `computed` approximates with
+// entrywise error at most `err_abs` (nullptr: `computed` is the matrix itself).
+// `computed_eig` is the value BlockCone returned for `computed`.
+double CertifiedConeEig(const Cone& cone, const Eigen::MatrixXd& computed, double computed_eig,
+                        const Eigen::MatrixXd* err_abs) {
+  const double err = err_abs ? err_abs->norm() : 0.0;  // Frobenius >= spectral
+  switch (cone.kind) {
+    case ConeKind::PSD:
+      // Backward error of the eigensolver (the margin VerifyCertificate allows) plus Weyl.
+      return computed_eig - kEigRoundoffFactor * cone.dim * kEps * computed.norm() - err;
+    case ConeKind::SecondOrder:
+      // x0 - |x1| moves by at most |err0| + |err1| <= sqrt(2) |err|; the norm is computed
+      // with relative error (n + 2) eps.
+      return computed_eig - std::sqrt(2.0) * err - (cone.dim + 2.0) * kEps * computed.norm();
+    case ConeKind::Nonnegative: {
+      if (!err_abs) return computed_eig;
+      return (computed.col(0) - err_abs->col(0)).minCoeff();
+    }
+    case ConeKind::Zero: return 0.0;  // handled by the caller
+  }
+  return -kInf;
+}
+
+// Upper bound on the rounding error of Inner(cones, S, D): gamma(terms) sum |s| |d|.
+double InnerErrorBound(const std::vector<Cone>& cones, const SparseBlockMatrix& S,
+                       const BlockMatrix& D) {
+  double abs_sum = 0.0, terms = 0.0;
+  for (const auto& part : S.parts) {
+    const bool psd = cones[part.block].kind == ConeKind::PSD;
+    for (const auto& e : part.entries) {
+      const double mult = psd && e.row != e.col ? 2.0 : 1.0;
+      abs_sum += mult * std::abs(e.value * D.blocks[part.block](e.row, psd ? e.col : 0));
+      terms += 1.0;
+    }
+  }
+  return Gamma(terms + 1.0) * abs_sum;
+}
+
+// True when every cone block of the stored X is in its cone despite the eigensolver's
+// round-off (Zero blocks of X are free).
+bool CertifiedInCone(const ConicProblem& p, const BlockMatrix& X) {
+  for (size_t k = 0; k < p.cones.size(); ++k) {
+    if (p.cones[k].kind == ConeKind::Zero) continue;
+    double me = 0.0, dist = 0.0;
+    BlockCone(p.cones[k], X.blocks[k], /*is_x=*/true, &me, &dist);
+    if (!(CertifiedConeEig(p.cones[k], X.blocks[k], me, nullptr) >= 0.0)) return false;
+  }
+  return true;
+}
+
+// Moves every cone block of X into its cone by enough to clear CertifiedInCone: PSD and SOC
+// blocks along the cone's identity (I, or e0), Nonnegative entries to zero or above.  A block
+// already certified is unchanged.  The equality miss this adds is accounted for by the caller.
+void ShiftIntoCone(const ConicProblem& p, BlockMatrix* X) {
+  for (size_t k = 0; k < p.cones.size(); ++k) {
+    const Cone& cone = p.cones[k];
+    if (cone.kind == ConeKind::Zero) continue;
+    Eigen::MatrixXd& B = X->blocks[k];
+    double me = 0.0, dist = 0.0;
+    BlockCone(cone, B, /*is_x=*/true, &me, &dist);
+    const double cert = CertifiedConeEig(cone, B, me, nullptr);
+    if (cert >= 0.0 || !std::isfinite(cert)) continue;
+    // Twice the deficiency, plus the round-off of the shift itself.
+    const double t = -2.0 * cert + 4.0 * kEps * (B.norm() + 1.0);
+    switch (cone.kind) {
+      case ConeKind::PSD: B.diagonal().array() += t; break;
+      case ConeKind::SecondOrder: B(0, 0) += t; break;
+      case ConeKind::Nonnegative: B.col(0) = B.col(0).cwiseMax(0.0); break;
+      case ConeKind::Zero: break;
+    }
+  }
+}
+
+// sum_i |A_i|.|X| + |c|: what rounding can hide in the computed A(X) - c, with the largest
+// term count of one row.
+double ForwardErrorBound(const ConicProblem& p, const BlockMatrix& X) {
+  double worst = 0.0;
+  for (int i = 0; i < p.num_vars(); ++i) {
+    const double e = InnerErrorBound(p.cones, p.A[i], X) + kEps * std::abs(p.c[i]);
+    worst += e;  // l1 norm of the per-row bounds
+  }
+  return worst;
+}
+
+// c'y plus its rounding into *bound when Z(y) is proven in K (see ComputeCertificate);
+// `eigs` are BlockCone's values for the blocks of ze.Z.
+bool CertifiedUpperBound(const ConicProblem& p, const Eigen::VectorXd& y, const ZWithError& ze,
+                         const std::vector<double>& eigs, double a0_norm, double* bound) {
+  if (!y.allFinite()) return false;
+  for (size_t k = 0; k < p.cones.size(); ++k) {
+    if (p.cones[k].kind == ConeKind::Zero) {
+      if (!(-eigs[k] <= 1e-12 * (1.0 + a0_norm))) return false;
+      continue;
+    }
+    const Eigen::MatrixXd err = Gamma(ze.terms[k]) * ze.abs.blocks[k];
+    if (!(CertifiedConeEig(p.cones[k], ze.Z.blocks[k], eigs[k], &err) >= 0.0)) return false;
+  }
+  *bound = p.c.dot(y) + Gamma(p.num_vars() + 1.0) * p.c.cwiseAbs().dot(y.cwiseAbs());
+  return true;
+}
+
+// The same for a point whose Z is not formed yet.
+bool CertifiedUpperBound(const ConicProblem& p, const Eigen::VectorXd& y, double a0_norm,
+                         double* bound) {
+  if (!y.allFinite()) return false;
+  const ZWithError ze = ZFromYWithError(p, y);
+  std::vector<double> eigs(p.cones.size(), 0.0);
+  for (size_t k = 0; k < p.cones.size(); ++k) {
+    double dist = 0.0;
+    BlockCone(p.cones[k], ze.Z.blocks[k], /*is_x=*/false, &eigs[k], &dist);
+  }
+  return CertifiedUpperBound(p, y, ze, eigs, a0_norm, bound);
+}
+
 // Least-Frobenius-norm correction dX = sum_i w_i A_i with A(X + dX) = c; false if the Gram
 // system is singular (dependent constraints) or the correction misses.
 bool RepairEqualities(const ConicProblem& p, const BlockMatrix& X, const Eigen::VectorXd& r,
@@ -99,9 +256,11 @@ bool InCone(const ConicProblem& p, const BlockMatrix& X) {
 }  // namespace
 
 Certificate ComputeCertificate(const ConicProblem& p, const Eigen::VectorXd& y,
-                               const BlockMatrix& X, double y_bound) {
+                               const BlockMatrix& X, double y_bound,
+                               const std::vector<Eigen::VectorXd>* upper_candidates) {
   Certificate cert;
-  const BlockMatrix Z = ZFromY(p, y);
+  const ZWithError ze = ZFromYWithError(p, y);
+  const BlockMatrix& Z = ze.Z;
   cert.primal_obj = p.c.dot(y);
   cert.dual_obj = Inner(p.cones, p.A0, X);
   cert.gap_abs = cert.primal_obj - cert.dual_obj;
@@ -118,7 +277,6 @@ Certificate ComputeCertificate(const ConicProblem& p, const Eigen::VectorXd& y,
   cert.res_dual = r.norm() / (1.0 + p.c.norm());
 
   double dist_sq = 0.0;
-  double zero_violation = 0.0;
   cert.min_eig_X = kInf;
   cert.min_eig_Z = kInf;
   for (size_t k = 0; k < p.cones.size(); ++k) {
@@ -129,7 +287,6 @@ Certificate ComputeCertificate(const ConicProblem& p, const Eigen::VectorXd& y,
     cert.block_min_eig_Z.push_back(ez);
     dist_sq += dz * dz;
     if (p.cones[k].kind == ConeKind::Zero) {
-      zero_violation = std::max(zero_violation, -ez);
       continue;  // equality blocks have no eigenvalues to report
     }
     cert.min_eig_X = std::min(cert.min_eig_X, ex);
@@ -139,17 +296,51 @@ Certificate ComputeCertificate(const ConicProblem& p, const Eigen::VectorXd& y,
   if (cert.min_eig_Z == kInf) cert.min_eig_Z = 0.0;
   cert.res_primal = std::sqrt(dist_sq) / (1.0 + a0_norm);
 
-  cert.safe_upper_bound =
-      cert.min_eig_Z >= 0.0 && zero_violation <= 1e-12 * (1.0 + a0_norm) ? cert.primal_obj : kInf;
+  // Safe bounds hold for the exact data and the stored (y, X), whatever the rounding in
+  // evaluating them: each test and objective carries its floating-point error bound.
+  //
+  // Upper bound: c'y is >= the optimum when Z(y) is in K.  Z(y) is known only as computed, so
+  // every block must clear its eigensolver and formation error.  Zero blocks (Z = 0 exactly)
+  // cannot be verified in floating point; they are accepted within 1e-12 (1 + |A0|).
+  cert.safe_upper_bound = kInf;
+  if (CertifiedUpperBound(p, y, ze, cert.block_min_eig_Z, a0_norm, &cert.safe_upper_bound)) {
+    cert.upper_bound_y = y;
+  } else if (upper_candidates) {
+    for (const Eigen::VectorXd& yc : *upper_candidates) {
+      if (yc.size() != y.size() || yc == y) continue;
+      if (CertifiedUpperBound(p, yc, a0_norm, &cert.safe_upper_bound)) {
+        cert.upper_bound_y = yc;
+        break;
+      }
+    }
+  }
 
+  // Lower bound: for X in K and any optimal y*, c'y* = <A0, X> + <Z(y*), X> - y*'(A(X) - c)
+  // >= <A0, X> - |y*|_inf |A(X) - c|_1.  |y*|_inf is Settings::y_bound when given; otherwise
+  // 2 |y|_inf + 1 stands in for it (not a proof for problems whose dual optimum is far from
+  // the returned y; pass y_bound for one).  X is first repaired so that A(X) = c to round-off.
+  const double y_scale = y_bound > 0.0 ? y_bound : 2.0 * y.lpNorm<Eigen::Infinity>() + 1.0;
+  auto miss_l1 = [&](const BlockMatrix& Xc) {
+    return (Forward(p, Xc) - p.c).lpNorm<1>() + ForwardErrorBound(p, Xc);
+  };
+  auto objective_low = [&](const BlockMatrix& Xc) {
+    return Inner(p.cones, p.A0, Xc) - InnerErrorBound(p.cones, p.A0, Xc);
+  };
   cert.safe_lower_bound = -kInf;
   BlockMatrix repaired;
-  if (RepairEqualities(p, X, r, &repaired) && InCone(p, repaired)) {
-    const double miss = (Forward(p, repaired) - p.c).norm();
-    if (miss <= 1e-11 * (1.0 + p.c.norm())) cert.safe_lower_bound = Inner(p.cones, p.A0, repaired);
+  if (RepairEqualities(p, X, r, &repaired) &&
+      (Forward(p, repaired) - p.c).norm() <= 1e-11 * (1.0 + p.c.norm())) {
+    // A repaired X at the boundary of K (rank-deficient optima, e.g. a tight relaxation) can
+    // fail the certified cone test by round-off; a shift along the cone's identity fixes that
+    // at the price of an equality miss of the same order (t |A(I)|), charged at y_scale like
+    // the rest of the miss.
+    ShiftIntoCone(p, &repaired);
+    if (CertifiedInCone(p, repaired)) {
+      cert.safe_lower_bound = objective_low(repaired) - y_scale * miss_l1(repaired);
+    }
   }
-  if (cert.safe_lower_bound == -kInf && y_bound > 0.0 && InCone(p, X)) {
-    cert.safe_lower_bound = cert.dual_obj - y_bound * r.lpNorm<1>();
+  if (cert.safe_lower_bound == -kInf && y_bound > 0.0 && CertifiedInCone(p, X)) {
+    cert.safe_lower_bound = objective_low(X) - y_scale * miss_l1(X);
   }
   return cert;
 }

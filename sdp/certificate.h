@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "sdp/problem.h"
 #include "sdp/settings.h"
@@ -14,8 +15,16 @@ namespace certigeo::sdp {
 
 /// Fills a Certificate from (problem, y, X).  Z is recomputed as sum y_i A_i - A0.
 /// `y_bound` is Settings::y_bound (0 = unknown).
+///
+/// The safe bounds are proven against rounding: Z(y) must clear the eigensolver's and its own
+/// formation error (16 n eps |Z|_F + gamma(t) | |A0| + sum |y_i| |A_i| |_F per PSD block) for
+/// c'y to count as an upper bound.  At a rank-deficient optimum the returned y sits on the
+/// boundary within that error, so `upper_candidates` (optional, tried in order) may list
+/// other points, typically the solver's last iterates, which are further inside: the first
+/// that clears the test gives the upper bound and is stored as Certificate::upper_bound_y.
 Certificate ComputeCertificate(const ConicProblem& problem, const Eigen::VectorXd& y,
-                               const BlockMatrix& X, double y_bound);
+                               const BlockMatrix& X, double y_bound,
+                               const std::vector<Eigen::VectorXd>* upper_candidates = nullptr);
 
 /// Residual of the infeasibility ray in `solution` (recomputed from the data):
 ///   PrimalInfeasible: ||A(X)||_2 / <A0, X>, +inf unless X is in K and <A0, X> > 0;

@@ -40,14 +40,21 @@ struct Certificate {
   double min_eig_Z = 0.0;       ///< same for Z(y) = sum y_i A_i - A0 recomputed from y
   std::vector<double> block_min_eig_X;   ///< per block (Zero blocks: 0)
   std::vector<double> block_min_eig_Z;
-  /// A valid lower bound on the optimal value of (P) (SDPA primal: min c'y) derived from X:
-  /// X is repaired to satisfy A(X) = c exactly (least-norm correction) and, if it stays in K,
-  /// the bound is <A0, X_repaired>; otherwise, with Settings::y_bound > 0, it is
-  /// <A0, X> - y_bound * ||A(X) - c||_1; otherwise -infinity.
+  /// A lower bound on the optimal value of (P) (SDPA primal: min c'y) derived from X, valid
+  /// despite rounding: X is repaired to satisfy A(X) = c to round-off (least-norm
+  /// correction), shifted along the cone's identity where the eigensolver cannot prove it in K,
+  /// and the bound is <A0, X'> - Y |A(X') - c|_1 less the rounding of both terms, with
+  /// Y = Settings::y_bound, or 2 |y|_inf + 1 when no y_bound is given (then it is a proof only
+  /// if the optimal y* is within that bound; the shift needs y_bound).  Without a repair and
+  /// without y_bound: -infinity.  -infinity as well after a verified dual ray.
   double safe_lower_bound = 0.0;
-  /// A valid upper bound on (P): c'y when Z(y) is in K (min_eig_Z >= 0; Zero blocks to
-  /// round-off, 1e-12 relative), else +infinity.
+  /// An upper bound on (P): c'y' + rounding for a y' whose Z(y') is proven in K against the
+  /// eigensolver's and the formation's rounding error (Zero blocks: to 1e-12 relative, which
+  /// floating point cannot prove); y' is the returned y or, when that sits on the boundary
+  /// within rounding, one of the solver's last iterates (upper_bound_y).  Else +infinity.
   double safe_upper_bound = 0.0;
+  /// The y' that proves safe_upper_bound (empty when the bound is +infinity).
+  Eigen::VectorXd upper_bound_y;
   /// For infeasibility statuses: the residual of the normalized ray (0 otherwise).
   double ray_residual = 0.0;
 };

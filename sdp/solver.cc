@@ -26,6 +26,7 @@ constexpr double kNoRay = std::numeric_limits<double>::infinity();
 // Lower bound on sigma: kInfeasibleCentering * (relative infeasibility) / (relative mu).
 constexpr double kInfeasibleCentering = 0.1;
 constexpr double kCenteringGap = 0.9;  // ... applied once the relative gap is below this
+constexpr int kRecentIterates = 6;     // iterates kept as upper-bound candidates
 
 double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
@@ -66,6 +67,12 @@ struct Solver::Impl {
   Eigen::VectorXd best_y;
   BlockMatrix best_X, best_Z;
   BlockMatrix neg_a0;   // -A0 (dense), built once in Setup() for the dual ray test
+  // The last kRecentIterates values of y (a ring, columns): candidates for the safe upper
+  // bound when the final y is on the boundary of K within rounding (ComputeCertificate).
+  Eigen::MatrixXd recent_y;
+  int recent_count = 0, recent_next = 0;
+  void RememberY();
+  std::vector<Eigen::VectorXd> RecentYNewestFirst() const;  // in the full problem's variables
 
   void Prepare();  // compiles the (reduced or full) problem and sizes the workspaces
   void InitialPoint();
@@ -176,8 +183,10 @@ Solution Solver::Impl::Run() {
   double last_step_x = 0.0, last_step_z = 0.0, last_sigma = 0.0;
   double last_infeasibility = std::numeric_limits<double>::infinity();
   int it = 0;
+  recent_count = recent_next = 0;
   for (; it <= settings.max_iter; ++it) {
     const Measures me = Measure();
+    RememberY();
     if (settings.verbose) {
       std::fprintf(stderr,
                    "%3d  pobj % .9e  dobj % .9e  gap %.2e  pinf %.2e  dinf %.2e  mu %.2e  "
@@ -361,6 +370,7 @@ Solution Solver::Impl::Run() {
     sol.message += " (presolve: " + std::to_string(problem->num_vars() - cp.m) +
                    " dependent constraints removed)";
   }
+  const std::vector<Eigen::VectorXd> upper_candidates = RecentYNewestFirst();
   auto export_point = [&] {
     if (presolved) {
       sol.y = Eigen::VectorXd::Zero(problem->num_vars());
@@ -370,7 +380,7 @@ Solution Solver::Impl::Run() {
     }
     sol.X = s.X;
     sol.Z = s.Z;
-    sol.cert = ComputeCertificate(*problem, sol.y, sol.X, settings.y_bound);
+    sol.cert = ComputeCertificate(*problem, sol.y, sol.X, settings.y_bound, &upper_candidates);
   };
   export_point();
   if (status == Status::Solved && sol.iterations > 0 &&
@@ -409,7 +419,14 @@ Solution Solver::Impl::Run() {
     }
   }
   sol.time.solve_s = Seconds(start);
-  if (infeasible) sol.cert.ray_residual = RayResidual(*problem, sol);
+  if (infeasible) {
+    sol.cert.ray_residual = RayResidual(*problem, sol);
+    // The ray settles the bounds: (P) is unbounded below (dual ray) or has no feasible point
+    // (primal ray), whatever the last iterate's numbers suggest.
+    const double inf = std::numeric_limits<double>::infinity();
+    if (status == Status::DualInfeasible) sol.cert.safe_lower_bound = -inf;
+    if (status == Status::PrimalInfeasible) sol.cert.safe_upper_bound = inf;
+  }
   return sol;
 }
 
@@ -431,9 +448,31 @@ bool Solver::Setup(const ConicProblem& problem, const Settings& settings, std::s
   return true;
 }
 
+void Solver::Impl::RememberY() {
+  recent_y.col(recent_next) = s.y;
+  recent_next = (recent_next + 1) % kRecentIterates;
+  recent_count = std::min(recent_count + 1, kRecentIterates);
+}
+
+std::vector<Eigen::VectorXd> Solver::Impl::RecentYNewestFirst() const {
+  std::vector<Eigen::VectorXd> out;
+  for (int j = 1; j <= recent_count; ++j) {
+    const auto col = recent_y.col((recent_next - j + kRecentIterates) % kRecentIterates);
+    if (presolved) {
+      Eigen::VectorXd full = Eigen::VectorXd::Zero(problem->num_vars());
+      for (size_t i = 0; i < keep.size(); ++i) full[keep[i]] = col[static_cast<Eigen::Index>(i)];
+      out.push_back(std::move(full));
+    } else {
+      out.emplace_back(col);
+    }
+  }
+  return out;
+}
+
 void Solver::Impl::Prepare() {
   cp = internal::Compile(presolved ? reduced : *problem);
   s.Allocate(cp);
+  recent_y = Eigen::MatrixXd::Zero(cp.m, kRecentIterates);
   neg_a0 = s.T;  // block shapes; s.y is zero after Allocate()
   internal::ApplyAdjoint(cp, s.y, &neg_a0);
 }

@@ -1,0 +1,166 @@
+// The safe bounds of the certificate hold against rounding: cases where the computed numbers
+// alone would prove something false, rank-deficient optima that need the cone shift, and the
+// upper bound taken from an earlier iterate.
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "sdp/builders.h"
+#include "sdp/certificate.h"
+#include "sdp/sdpa_io.h"
+#include "sdp/solver.h"
+#include "tests/sdp/test_util.h"
+
+namespace certigeo::sdp {
+namespace {
+
+namespace fs = std::filesystem;
+using certigeo::sdp::testing::TestRng;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+TEST(Certificate, RoundingCannotMakeAnInfeasibleYAnUpperBound) {
+  // Z(y) = a y1 - y2 with a the double just below 0.1, y = (1e17, 1e16): exactly
+  // 1e17 a - 1e16 = -0.83 < 0, so y is infeasible; in floating point a y1 rounds to 1e16 and
+  // the computed Z is exactly 0, whose eigenvalue 0 "passes" a plain cone test.
+  ConicProblem p;
+  p.cones = {{ConeKind::PSD, 1}};
+  p.c = Eigen::Vector2d(1.0, -1.0);
+  p.A.resize(2);
+  const double a = std::nextafter(0.1, 0.0);
+  p.A[0].Add(0, 0, 0, a);
+  p.A[1].Add(0, 0, 0, -1.0);
+  p.Normalize();
+  const Eigen::Vector2d y(1e17, 1e16);
+  ASSERT_EQ(a * y[0] - y[1], 0.0) << "the rounding this test relies on did not happen";
+  BlockMatrix X = BlockMatrix::Zeros(p.cones);
+  const Certificate cert = ComputeCertificate(p, y, X, 0.0);
+  EXPECT_GE(cert.min_eig_Z, 0.0);                 // the computed value looks feasible ...
+  EXPECT_EQ(cert.safe_upper_bound, kInf);         // ... but proves nothing
+  EXPECT_EQ(cert.upper_bound_y.size(), 0);
+}
+
+TEST(Certificate, ClearlyFeasibleYIsAnUpperBoundWithItsRounding) {
+  // min y s.t. y - 1 >= 0 at y = 2: Z = 1, far inside.
+  ConicProblem p;
+  p.cones = {{ConeKind::PSD, 1}};
+  p.c = Eigen::VectorXd::Ones(1);
+  p.A0.Add(0, 0, 0, 1.0);
+  p.A.resize(1);
+  p.A[0].Add(0, 0, 0, 1.0);
+  const Eigen::VectorXd y = Eigen::VectorXd::Constant(1, 2.0);
+  const Certificate cert = ComputeCertificate(p, y, BlockMatrix::Zeros(p.cones), 0.0);
+  EXPECT_GE(cert.safe_upper_bound, 2.0);
+  EXPECT_LE(cert.safe_upper_bound, 2.0 + 1e-14);
+  ASSERT_EQ(cert.upper_bound_y.size(), 1);
+  EXPECT_EQ(cert.upper_bound_y[0], 2.0);
+}
+
+// max eigenvalue of a random symmetric S as min t s.t. t I - S >= 0: the optimal X is the
+// rank-one projector on the top eigenvector, so its other eigenvalues are zero to round-off
+// and only the shift along I lets the repaired X be proven PSD.
+struct MaxEigProblem {
+  ConicProblem p;
+  double opt = 0.0;
+};
+
+MaxEigProblem MakeMaxEig(int n, std::mt19937_64* rng) {
+  std::normal_distribution<double> g;
+  Eigen::MatrixXd S = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return g(*rng); });
+  S = 0.5 * (S + S.transpose()).eval();
+  SparseBlockMatrix F0, F1;
+  for (int i = 0; i < n; ++i) {
+    F1.Add(0, i, i, 1.0);
+    for (int j = i; j < n; ++j) F0.Add(0, i, j, -S(i, j));
+  }
+  MaxEigProblem m;
+  m.p = FromLmiForm({{ConeKind::PSD, n}}, Eigen::VectorXd::Ones(1), F0, {F1});
+  m.opt = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S).eigenvalues().maxCoeff();
+  return m;
+}
+
+TEST(Certificate, RankOneOptimumKeepsTightSafeBounds) {
+  auto rng = TestRng();
+  for (int trial = 0; trial < 5; ++trial) {
+    const MaxEigProblem m = MakeMaxEig(6 + 3 * trial, &rng);
+    const Solution sol = Solve(m.p);
+    ASSERT_EQ(sol.status, Status::Solved) << sol.message;
+    const double tol = 1e-7 * (1.0 + std::abs(m.opt));
+    EXPECT_LE(sol.cert.safe_lower_bound, m.opt) << trial;
+    EXPECT_GE(sol.cert.safe_lower_bound, m.opt - tol) << trial;
+    EXPECT_GE(sol.cert.safe_upper_bound, m.opt) << trial;
+    EXPECT_LE(sol.cert.safe_upper_bound, m.opt + tol) << trial;
+    // With a true bound on |y*| (here |y*| = |lambda_max| <= 3 sqrt(n) + 1 with room), the lower
+    // bound is a proof and stays as tight.
+    Settings bounded;
+    bounded.y_bound = 10.0 * (std::abs(m.opt) + 1.0);
+    const Solution sb = Solve(m.p, bounded);
+    EXPECT_LE(sb.cert.safe_lower_bound, m.opt) << trial;
+    EXPECT_GE(sb.cert.safe_lower_bound, m.opt - tol) << trial;
+  }
+}
+
+TEST(Certificate, ExactlyRankOneXGetsALowerBoundThroughTheShift) {
+  // X = v v' for the top unit eigenvector v: in exact arithmetic PSD and feasible (tr X = 1)
+  // with <A0, X> = lambda_max, the optimum.  Its zero eigenvalues come out of the
+  // eigensolver at +-1e-17, below what it can resolve, so no plain test proves X PSD.
+  auto rng = TestRng();
+  const int n = 12;
+  const MaxEigProblem m = MakeMaxEig(n, &rng);
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n, n);  // S back from F0 = -S
+  for (const auto& e : m.p.A0.parts[0].entries) {
+    S(e.row, e.col) = S(e.col, e.row) = e.value;
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S);
+  const Eigen::VectorXd v = es.eigenvectors().col(n - 1);
+  BlockMatrix X = BlockMatrix::Zeros(m.p.cones);
+  X.blocks[0] = v * v.transpose();
+  const Eigen::VectorXd y = Eigen::VectorXd::Constant(1, m.opt);
+  const Certificate cert = ComputeCertificate(m.p, y, X, 0.0);
+  const double eps = std::numeric_limits<double>::epsilon();
+  ASSERT_LT(cert.block_min_eig_X[0], 16.0 * n * eps * X.blocks[0].norm())
+      << "the premise: the eigensolver alone cannot prove this X PSD";
+  EXPECT_LE(cert.safe_lower_bound, m.opt);
+  EXPECT_GE(cert.safe_lower_bound, m.opt - 1e-9 * (1.0 + std::abs(m.opt)));
+  const Certificate cb = ComputeCertificate(m.p, y, X, 10.0 * (std::abs(m.opt) + 1.0));
+  EXPECT_LE(cb.safe_lower_bound, m.opt);
+  EXPECT_GE(cb.safe_lower_bound, m.opt - 1e-9 * (1.0 + std::abs(m.opt)));
+}
+
+TEST(Certificate, VerifiedDualRayLeavesNoLowerBound) {
+  // min -y s.t. [[y, 0], [0, 1]] >= 0 is unbounded below: no finite lower bound exists.
+  ConicProblem p;
+  p.cones = {{ConeKind::PSD, 2}};
+  p.c = -Eigen::VectorXd::Ones(1);
+  p.A.resize(1);
+  p.A[0].Add(0, 0, 0, 1.0);
+  p.A0.Add(0, 1, 1, -1.0);
+  const Solution sol = Solve(p);
+  ASSERT_EQ(sol.status, Status::DualInfeasible) << sol.message;
+  EXPECT_EQ(sol.cert.safe_lower_bound, -kInf);
+}
+
+TEST(Certificate, UpperBoundWitnessReproducesItsBound) {
+  // control1's optimal Z has eigenvalues from 1e-9 to 1e5: the returned y is on the boundary
+  // within the eigensolver's error, and the bound comes from a point the solver passed.
+  const fs::path file = fs::path(CERTIGEO_SHARED_DATA_DIR) / "sdplib" / "control1.dat-s";
+  if (!fs::exists(file)) GTEST_SKIP() << "SDPLIB data not found at " << file;
+  SdpaError err;
+  const auto p = ReadSdpa(file.string(), &err);
+  ASSERT_TRUE(p) << err.message;
+  const Solution sol = Solve(*p);
+  ASSERT_TRUE(IsOptimal(sol.status)) << sol.message;
+  ASSERT_TRUE(std::isfinite(sol.cert.safe_upper_bound));
+  const double published = 17.78463;  // SDPLIB optimal_values.csv, 7 digits
+  EXPECT_GE(sol.cert.safe_upper_bound, published - 5e-6);
+  EXPECT_LE(sol.cert.safe_upper_bound, published + 1e-4);
+  EXPECT_LE(sol.cert.safe_lower_bound, published + 5e-6);
+  // Anyone can check the bound from the witness alone.
+  const Certificate again = ComputeCertificate(*p, sol.cert.upper_bound_y, sol.X, 0.0);
+  EXPECT_EQ(again.safe_upper_bound, sol.cert.safe_upper_bound);
+}
+
+}  // namespace
+}  // namespace certigeo::sdp

@@ -135,6 +135,7 @@ bnb::Evaluation<PoseModel> PoseModule::Evaluate(const bnb::Node& node) const {
     RelaxationLayout layout;
     const sdp::ConicProblem relax = BuildRelaxation(data_, geo_, state, options_.relaxation, &layout);
     sdp::Settings settings;
+    settings.y_bound = layout.y_bound;  // the safe lower bound below is then a proof
     if (node.retry_count > 0) settings.max_iter = 200;
     if (options_.deadline != std::chrono::steady_clock::time_point::max()) {
       settings.time_limit_s = std::max(

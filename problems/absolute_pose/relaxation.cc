@@ -171,6 +171,10 @@ sdp::ConicProblem BuildRelaxation(const AbsolutePoseData& data, const PoseGeomet
       p.A[layout->z_var[i]].Add(b, 0, 0, options.faithful ? global_m : geo.big_m[i]);
     }
   }
+  // |y|_inf on the feasible set: |R_rc| <= 1 (box rows), so ||R||_2 <= ||R||_F <= 3; the ball
+  // gives |t|_inf <= r + ||R c0|| <= r + 3 |c0|; 0 <= z <= 1.  A relative margin covers the
+  // rounding of this arithmetic.
+  layout->y_bound = (1.0 + 1e-6) * std::max(1.0, geo.domain.radius + 3.0 * geo.domain.center.norm());
   p.Normalize();
   return p;
 }

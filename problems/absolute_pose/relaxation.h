@@ -39,6 +39,9 @@ struct RelaxationLayout {
   int r_var = 0;               ///< R(r,c) is y[r_var + 3r + c]
   int t_var = 9;
   std::vector<int> z_var;      ///< per match: index of its z, or -1 when fixed
+  /// A bound on |y|_inf over the whole feasible set (so on the optimum), for
+  /// sdp::Settings::y_bound: it makes the solver's safe lower bound a proof.
+  double y_bound = 0.0;
 };
 
 /// Adds L(R) of the orbitope (Eq. 24) for R(r,c) = y[first_var + 3r + c].

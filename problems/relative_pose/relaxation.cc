@@ -80,7 +80,11 @@ RootBound SolveRootRelaxation(const RelativePoseData& data, const RelaxationOpti
   int bound = 0;
   for (int cell = 0; cell < 9; ++cell) {
     const sdp::ConicProblem p = BuildRelaxation(data, cell, options);
-    const sdp::Solution s = sdp::Solve(p);
+    // Every feasible y has |E_jk| <= ||E||_F <= sqrt(2) (the LMI gives ||E||_2 <= 1, the no-LMI
+    // cone ||E||_F <= sqrt(2)) and 0 <= z <= 1: with that box the safe lower bound is a proof.
+    sdp::Settings settings;
+    settings.y_bound = std::sqrt(2.0) * (1.0 + 1e-6);
+    const sdp::Solution s = sdp::Solve(p, settings);
     ++out.sdp_solves;
     if (s.status == sdp::Status::PrimalInfeasible) continue;  // the cell holds no E at all
     if (!sdp::IsOptimal(s.status)) {

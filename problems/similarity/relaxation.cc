@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace certigeo::similarity {
 
@@ -86,6 +87,26 @@ sdp::ConicProblem BuildRelaxation(const SimilarityData& data, const std::vector<
     p.A0.Add(b, radius, radius, faithful ? -data.epsilon * data.epsilon : -data.epsilon);
     if (layout->z_var[i] >= 0) {
       p.A[layout->z_var[i]].Add(b, radius, radius, faithful ? global_m : big_m[i]);
+    }
+  }
+  // |y|_inf on the feasible set: alpha <= scale_max; S in alpha conv SO(3), so |S_ij| <= alpha
+  // and ||S u|| <= alpha |u|; 0 <= z <= 1; and any one residual cone bounds t:
+  // |t|_inf <= ||S u_i + t - v_i|| + ||S u_i|| + |v_i|_inf <= radius_i + scale_max |u_i| + |v_i|.
+  layout->y_bound = 0.0;
+  if (options.use_lmi) {
+    double t_bound = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      if (state[i] == bnb::Fix::One) continue;
+      const double m_i = layout->z_var[i] >= 0 ? (faithful ? global_m : big_m[i]) : 0.0;
+      const double radius = faithful ? std::sqrt(data.epsilon * data.epsilon + m_i)
+                                     : data.epsilon + m_i;
+      t_bound = std::min(t_bound, radius + data.scale_max * data.source[i].norm() +
+                                      data.target[i].cwiseAbs().maxCoeff());
+    }
+    if (std::isfinite(t_bound)) {
+      // A relative margin for the rounding of this arithmetic; a looser bound only weakens
+      // the charge on round-off-sized residuals.
+      layout->y_bound = (1.0 + 1e-6) * std::max({1.0, data.scale_max, t_bound});
     }
   }
   p.Normalize();

@@ -30,6 +30,10 @@ struct RelaxationLayout {
   int t_var = 9;
   int alpha_var = 12;
   std::vector<int> z_var;       ///< per point: index of its z, or -1 when fixed
+  /// A bound on |y|_inf over the whole feasible set (so on the optimum), for
+  /// sdp::Settings::y_bound: it makes the solver's safe lower bound a proof.  0 when none is
+  /// known (without the LMI, S is bounded only through the data).
+  double y_bound = 0.0;
 };
 
 struct RelaxationOptions {

@@ -14,6 +14,8 @@
 #include "problems/absolute_pose/pose_geometry.h"
 #include "problems/absolute_pose/pose_module.h"
 #include "problems/absolute_pose/pose_space_bound.h"
+#include "problems/absolute_pose/relaxation.h"
+#include "sdp/solver.h"
 
 namespace certigeo::absolute_pose {
 namespace {
@@ -70,6 +72,30 @@ TEST(AbsolutePoseRansac, FindsThePlantedConsensus) {
   const Candidate c = RansacPose(s.data, o);
   EXPECT_GE(c.inliers.size(), s.planted_inliers.size());
   EXPECT_EQ(c.inliers, InlierSet(s.data, c.model));
+}
+
+TEST(AbsolutePoseRelaxation, YBoundHoldsForTheTruthAndTheRelaxedOptimum) {
+  // layout.y_bound turns the solver's safe lower bound into a proof, so it must bound every
+  // feasible y: the planted pose (with z = 0 on its inliers) and the relaxation's optimum.
+  for (int seed = 0; seed < 4; ++seed) {
+    const SyntheticScene s = MakeSyntheticScene(12, 0.3, 0.5, 2.0, 300 + seed);
+    const CameraCenterBall dom = DefaultDomain(s.data, {CameraCenter(s.truth)});
+    const PoseGeometry geo(s.data, dom);
+    std::vector<bnb::Fix> state(s.data.size(), bnb::Fix::Free);
+    for (int i : InlierSet(s.data, s.truth)) {
+      if (i % 3 == 0) state[i] = bnb::Fix::Zero;
+    }
+    RelaxationLayout layout;
+    const sdp::ConicProblem p = BuildRelaxation(s.data, geo, state, RelaxationOptions(), &layout);
+    ASSERT_GT(layout.y_bound, 0.0);
+    const double truth_max =
+        std::max(s.truth.R.cwiseAbs().maxCoeff(), s.truth.t.cwiseAbs().maxCoeff());
+    EXPECT_LE(truth_max, layout.y_bound) << seed;
+    const sdp::Solution sol = sdp::Solve(p);
+    ASSERT_TRUE(sdp::IsOptimal(sol.status)) << sol.message;
+    EXPECT_LE(sol.y.lpNorm<Eigen::Infinity>(), layout.y_bound) << seed;
+    EXPECT_LT(layout.y_bound, 1e3) << "a bound this loose would make the charge useless";
+  }
 }
 
 class BoundValidity : public ::testing::TestWithParam<int> {};

@@ -141,6 +141,36 @@ TEST(SimilarityModule, BoundsNeverExceedTheGroundTruthOnConsistentNodes) {
   }
 }
 
+TEST(SimilarityRelaxation, YBoundHoldsForTheTruthAndTheRelaxedOptimum) {
+  // layout.y_bound turns the solver's safe lower bound into a proof, so it must bound every
+  // feasible y: the planted similarity (S = sR, t, alpha = s) and the relaxation's optimum.
+  auto rng = TestRng();
+  for (int trial = 0; trial < 4; ++trial) {
+    const auto scene = PlantedScene(rng, 14, 0.4);
+    for (Formulation f : {Formulation::PerPointBigM, Formulation::Faithful}) {
+      std::vector<bnb::Fix> state(14, bnb::Fix::Free);
+      for (size_t k = 0; k < scene.inliers.size(); k += 3) state[scene.inliers[k]] = bnb::Fix::Zero;
+      RelaxationOptions ro;
+      ro.formulation = f;
+      RelaxationLayout layout;
+      const sdp::ConicProblem p = BuildRelaxation(scene.data, state, ro, &layout);
+      ASSERT_GT(layout.y_bound, 0.0);
+      const double truth_max = std::max({(scene.truth.scale * scene.truth.R).cwiseAbs().maxCoeff(),
+                                         scene.truth.t.cwiseAbs().maxCoeff(), scene.truth.scale});
+      EXPECT_LE(truth_max, layout.y_bound) << trial;
+      const sdp::Solution sol = sdp::Solve(p);
+      ASSERT_TRUE(sdp::IsOptimal(sol.status)) << sol.message;
+      EXPECT_LE(sol.y.lpNorm<Eigen::Infinity>(), layout.y_bound) << trial;
+      EXPECT_TRUE(std::isfinite(sol.cert.safe_lower_bound)) << trial;
+    }
+    RelaxationOptions no_lmi;
+    no_lmi.use_lmi = false;
+    RelaxationLayout layout;
+    BuildRelaxation(scene.data, std::vector<bnb::Fix>(14, bnb::Fix::Free), no_lmi, &layout);
+    EXPECT_EQ(layout.y_bound, 0.0) << "without the LMI no bound is claimed";
+  }
+}
+
 TEST(SimilaritySolve, StructuredOutliersFromASecondSimilarity) {
   auto rng = TestRng();
   auto scene = PlantedScene(rng, 40, 0.5);  // 20 inliers of the truth

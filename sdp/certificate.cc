@@ -166,8 +166,9 @@ bool CertifiedInCone(const ConicProblem& p, const BlockMatrix& X) {
 
 // Moves every cone block of X into its cone by enough to clear CertifiedInCone: PSD and SOC
 // blocks along the cone's identity (I, or e0), Nonnegative entries to zero or above.  A block
-// already certified is unchanged.  The equality miss this adds is accounted for by the caller.
-void ShiftIntoCone(const ConicProblem& p, BlockMatrix* X) {
+// already certified is unchanged (one eigensolve); a shifted block is checked again.  Returns
+// whether X is then proven in K.  The equality miss this adds is accounted for by the caller.
+bool ShiftIntoCone(const ConicProblem& p, BlockMatrix* X) {
   for (size_t k = 0; k < p.cones.size(); ++k) {
     const Cone& cone = p.cones[k];
     if (cone.kind == ConeKind::Zero) continue;
@@ -175,7 +176,8 @@ void ShiftIntoCone(const ConicProblem& p, BlockMatrix* X) {
     double me = 0.0, dist = 0.0;
     BlockCone(cone, B, /*is_x=*/true, &me, &dist);
     const double cert = CertifiedConeEig(cone, B, me, nullptr);
-    if (cert >= 0.0 || !std::isfinite(cert)) continue;
+    if (cert >= 0.0) continue;
+    if (!std::isfinite(cert)) return false;
     // Twice the deficiency, plus the round-off of the shift itself.
     const double t = -2.0 * cert + 4.0 * kEps * (B.norm() + 1.0);
     switch (cone.kind) {
@@ -184,7 +186,10 @@ void ShiftIntoCone(const ConicProblem& p, BlockMatrix* X) {
       case ConeKind::Nonnegative: B.col(0) = B.col(0).cwiseMax(0.0); break;
       case ConeKind::Zero: break;
     }
+    BlockCone(cone, B, /*is_x=*/true, &me, &dist);
+    if (!(CertifiedConeEig(cone, B, me, nullptr) >= 0.0)) return false;
   }
+  return true;
 }
 
 // sum_i |A_i|.|X| + |c|: what rounding can hide in the computed A(X) - c, with the largest
@@ -334,8 +339,7 @@ Certificate ComputeCertificate(const ConicProblem& p, const Eigen::VectorXd& y,
     // fail the certified cone test by round-off; a shift along the cone's identity fixes that
     // at the price of an equality miss of the same order (t |A(I)|), charged at y_scale like
     // the rest of the miss.
-    ShiftIntoCone(p, &repaired);
-    if (CertifiedInCone(p, repaired)) {
+    if (ShiftIntoCone(p, &repaired)) {
       cert.safe_lower_bound = objective_low(repaired) - y_scale * miss_l1(repaired);
     }
   }

@@ -20,6 +20,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 // Multiple of n eps |X|_F accepted below zero for the smallest eigenvalue of a block of X.
 constexpr double kEigRoundoffFactor = 16.0;
+// Without Settings::y_bound, the largest shift of a block of X into K, relative to
+// 1 + ||X_k||_F, that the lower bound accepts.
+constexpr double kShiftWithoutYBound = 1e-8;
 
 BlockMatrix ZFromY(const ConicProblem& p, const Eigen::VectorXd& y) {
   BlockMatrix Z = BlockMatrix::Zeros(p.cones);
@@ -166,9 +169,10 @@ bool CertifiedInCone(const ConicProblem& p, const BlockMatrix& X) {
 
 // Moves every cone block of X into its cone by enough to clear CertifiedInCone: PSD and SOC
 // blocks along the cone's identity (I, or e0), Nonnegative entries to zero or above.  A block
-// already certified is unchanged (one eigensolve); a shifted block is checked again.  Returns
-// whether X is then proven in K.  The equality miss this adds is accounted for by the caller.
-bool ShiftIntoCone(const ConicProblem& p, BlockMatrix* X) {
+// already certified is unchanged (one eigensolve); a shifted block is checked again.  A block
+// that needs a shift above max_shift_rel (1 + |X_k|_F) fails.  Returns whether X is then
+// proven in K.  The caller charges the equality miss the shift adds.
+bool ShiftIntoCone(const ConicProblem& p, BlockMatrix* X, double max_shift_rel) {
   for (size_t k = 0; k < p.cones.size(); ++k) {
     const Cone& cone = p.cones[k];
     if (cone.kind == ConeKind::Zero) continue;
@@ -178,8 +182,10 @@ bool ShiftIntoCone(const ConicProblem& p, BlockMatrix* X) {
     const double cert = CertifiedConeEig(cone, B, me, nullptr);
     if (cert >= 0.0) continue;
     if (!std::isfinite(cert)) return false;
-    // Twice the deficiency, plus the round-off of the shift itself.
-    const double t = -2.0 * cert + 4.0 * kEps * (B.norm() + 1.0);
+    const double noise = cone.kind == ConeKind::Nonnegative ? 4.0 * kEps * B.norm() : me - cert;
+    // Twice the deficiency, plus the noise again and the round-off of the shift itself.
+    const double t = -2.0 * cert + noise + 4.0 * kEps * (B.norm() + 1.0);
+    if (!(t <= max_shift_rel * (1.0 + B.norm()))) return false;
     switch (cone.kind) {
       case ConeKind::PSD: B.diagonal().array() += t; break;
       case ConeKind::SecondOrder: B(0, 0) += t; break;
@@ -192,8 +198,8 @@ bool ShiftIntoCone(const ConicProblem& p, BlockMatrix* X) {
   return true;
 }
 
-// sum_i |A_i|.|X| + |c|: what rounding can hide in the computed A(X) - c, with the largest
-// term count of one row.
+// sum over the rows of the rounding bound of the computed (A(X) - c)_i: what rounding can hide
+// in the computed ||A(X) - c||_1.
 double ForwardErrorBound(const ConicProblem& p, const BlockMatrix& X) {
   double worst = 0.0;
   for (int i = 0; i < p.num_vars(); ++i) {
@@ -216,7 +222,9 @@ bool CertifiedUpperBound(const ConicProblem& p, const Eigen::VectorXd& y, const 
     const Eigen::MatrixXd err = Gamma(ze.terms[k]) * ze.abs.blocks[k];
     if (!(CertifiedConeEig(p.cones[k], ze.Z.blocks[k], eigs[k], &err) >= 0.0)) return false;
   }
-  *bound = p.c.dot(y) + Gamma(p.num_vars() + 1.0) * p.c.cwiseAbs().dot(y.cwiseAbs());
+  // One ulp up for the rounding of the sum itself.
+  *bound = std::nextafter(
+      p.c.dot(y) + Gamma(p.num_vars() + 2.0) * p.c.cwiseAbs().dot(y.cwiseAbs()), kInf);
   return true;
 }
 
@@ -328,23 +336,31 @@ Certificate ComputeCertificate(const ConicProblem& p, const Eigen::VectorXd& y,
   auto miss_l1 = [&](const BlockMatrix& Xc) {
     return (Forward(p, Xc) - p.c).lpNorm<1>() + ForwardErrorBound(p, Xc);
   };
-  auto objective_low = [&](const BlockMatrix& Xc) {
-    return Inner(p.cones, p.A0, Xc) - InnerErrorBound(p.cones, p.A0, Xc);
+  // <A0, X> - y_scale |A(X) - c|_1 with every rounding charged: the inner product's by
+  // InnerErrorBound, the product and the difference by a relative 8 eps and one ulp down.
+  auto lower_bound = [&](const BlockMatrix& Xc) {
+    const double obj = Inner(p.cones, p.A0, Xc) - InnerErrorBound(p.cones, p.A0, Xc);
+    const double charge = y_scale * miss_l1(Xc) * (1.0 + 8.0 * kEps);
+    return std::nextafter(obj - charge - 8.0 * kEps * std::abs(obj), -kInf);
   };
   cert.safe_lower_bound = -kInf;
+  if (!std::isfinite(y_scale)) return cert;
   BlockMatrix repaired;
   if (RepairEqualities(p, X, r, &repaired) &&
       (Forward(p, repaired) - p.c).norm() <= 1e-11 * (1.0 + p.c.norm())) {
     // A repaired X at the boundary of K (rank-deficient optima, e.g. a tight relaxation) can
     // fail the certified cone test by round-off; a shift along the cone's identity fixes that
     // at the price of an equality miss of the same order (t |A(I)|), charged at y_scale like
-    // the rest of the miss.
-    if (ShiftIntoCone(p, &repaired)) {
-      cert.safe_lower_bound = objective_low(repaired) - y_scale * miss_l1(repaired);
+    // the rest of the miss.  Without y_bound, y_scale is a stand-in, so only shifts within the
+    // solver's own feasibility scale are taken, kShiftWithoutYBound (1 + |X_k|): an early
+    // stop's X may be far outside K, and a large miss charged at a guess proves nothing.
+    const double max_shift = y_bound > 0.0 ? kInf : kShiftWithoutYBound;
+    if (ShiftIntoCone(p, &repaired, max_shift)) {
+      cert.safe_lower_bound = lower_bound(repaired);
     }
   }
   if (cert.safe_lower_bound == -kInf && y_bound > 0.0 && CertifiedInCone(p, X)) {
-    cert.safe_lower_bound = objective_low(X) - y_scale * miss_l1(X);
+    cert.safe_lower_bound = lower_bound(X);
   }
   return cert;
 }

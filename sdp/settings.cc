@@ -40,8 +40,8 @@ bool Settings::Validate(std::string* why) const {
     *why = "stall_iters must be at least 1";
     return false;
   }
-  if (!(y_bound >= 0.0)) {
-    *why = "y_bound must be >= 0";
+  if (!(y_bound >= 0.0) || !std::isfinite(y_bound)) {
+    *why = "y_bound must be finite and >= 0";
     return false;
   }
   return true;

@@ -45,8 +45,8 @@ struct Certificate {
   /// correction), shifted along the cone's identity where the eigensolver cannot prove it in K,
   /// and the bound is <A0, X'> - Y |A(X') - c|_1 less the rounding of both terms, with
   /// Y = Settings::y_bound, or 2 |y|_inf + 1 when no y_bound is given (then it is a proof only
-  /// if the optimal y* is within that bound; the shift needs y_bound).  Without a repair and
-  /// without y_bound: -infinity.  -infinity as well after a verified dual ray.
+  /// if the optimal y* is within that bound, and shifts stay below 1e-8 (1 + |X_k|_F)).
+  /// Without a repair and without y_bound: -infinity.  -infinity as well after a dual ray.
   double safe_lower_bound = 0.0;
   /// An upper bound on (P): c'y' + rounding for a y' whose Z(y') is proven in K against the
   /// eigensolver's and the formation's rounding error (Zero blocks: to 1e-12 relative, which

@@ -421,11 +421,15 @@ Solution Solver::Impl::Run() {
   sol.time.solve_s = Seconds(start);
   if (infeasible) {
     sol.cert.ray_residual = RayResidual(*problem, sol);
-    // The ray settles the bounds: (P) is unbounded below (dual ray) or has no feasible point
-    // (primal ray), whatever the last iterate's numbers suggest.
+    // An infeasibility status (its ray passed the solver's test) withdraws the bound it
+    // contradicts: with (P) unbounded below (dual ray) no lower bound, with (P) infeasible
+    // (primal ray) no upper bound and no witness, whatever the last iterate's numbers suggest.
     const double inf = std::numeric_limits<double>::infinity();
     if (status == Status::DualInfeasible) sol.cert.safe_lower_bound = -inf;
-    if (status == Status::PrimalInfeasible) sol.cert.safe_upper_bound = inf;
+    if (status == Status::PrimalInfeasible) {
+      sol.cert.safe_upper_bound = inf;
+      sol.cert.upper_bound_y.resize(0);
+    }
   }
   return sol;
 }

@@ -52,7 +52,7 @@ TEST(Certificate, ClearlyFeasibleYIsAnUpperBoundWithItsRounding) {
   p.A[0].Add(0, 0, 0, 1.0);
   const Eigen::VectorXd y = Eigen::VectorXd::Constant(1, 2.0);
   const Certificate cert = ComputeCertificate(p, y, BlockMatrix::Zeros(p.cones), 0.0);
-  EXPECT_GE(cert.safe_upper_bound, 2.0);
+  EXPECT_GT(cert.safe_upper_bound, 2.0);  // c'y = 2 exactly, plus its rounding allowance
   EXPECT_LE(cert.safe_upper_bound, 2.0 + 1e-14);
   ASSERT_EQ(cert.upper_bound_y.size(), 1);
   EXPECT_EQ(cert.upper_bound_y[0], 2.0);
@@ -129,6 +129,34 @@ TEST(Certificate, ExactlyRankOneXGetsALowerBoundThroughTheShift) {
   EXPECT_GE(cb.safe_lower_bound, m.opt - 1e-9 * (1.0 + std::abs(m.opt)));
 }
 
+TEST(Certificate, AnXFarOutsideKIsShiftedOnlyWithAYBound) {
+  // X = diag(1 + d, -d, 0, ...) meets tr X = 1 but is clearly not PSD.  Shifting it by ~2d I
+  // adds a miss of ~2 d n that only a true bound on |y*| can charge: without y_bound no lower
+  // bound, with one a bound below the optimum.
+  auto rng = TestRng();
+  const int n = 6;
+  const MaxEigProblem m = MakeMaxEig(n, &rng);
+  const double d = 1e-3;
+  BlockMatrix X = BlockMatrix::Zeros(m.p.cones);
+  X.blocks[0](0, 0) = 1.0 + d;
+  X.blocks[0](1, 1) = -d;
+  const Eigen::VectorXd y = Eigen::VectorXd::Constant(1, m.opt);
+  EXPECT_EQ(ComputeCertificate(m.p, y, X, 0.0).safe_lower_bound, -kInf);
+  const double y_bound = 10.0 * (std::abs(m.opt) + 1.0);  // |y*| = |lambda_max|
+  const Certificate cb = ComputeCertificate(m.p, y, X, y_bound);
+  ASSERT_TRUE(std::isfinite(cb.safe_lower_bound));
+  EXPECT_LE(cb.safe_lower_bound, m.opt);
+}
+
+TEST(Certificate, YBoundMustBeFinite) {
+  Settings s;
+  s.y_bound = kInf;  // inf times a zero miss would make the bound NaN
+  std::string why;
+  EXPECT_FALSE(s.Validate(&why));
+  s.y_bound = 5.0;
+  EXPECT_TRUE(s.Validate(&why)) << why;
+}
+
 TEST(Certificate, VerifiedDualRayLeavesNoLowerBound) {
   // min -y s.t. [[y, 0], [0, 1]] >= 0 is unbounded below: no finite lower bound exists.
   ConicProblem p;
@@ -157,6 +185,11 @@ TEST(Certificate, UpperBoundWitnessReproducesItsBound) {
   EXPECT_GE(sol.cert.safe_upper_bound, published - 5e-6);
   EXPECT_LE(sol.cert.safe_upper_bound, published + 1e-4);
   EXPECT_LE(sol.cert.safe_lower_bound, published + 5e-6);
+  // The premise: the returned y alone proves nothing, so the witness is an earlier iterate.
+  const Certificate final_only = ComputeCertificate(*p, sol.y, sol.X, 0.0);
+  ASSERT_EQ(final_only.safe_upper_bound, kInf)
+      << "control1's final y now clears the test itself; this case no longer needs the iterates";
+  EXPECT_NE(sol.cert.upper_bound_y, sol.y);
   // Anyone can check the bound from the witness alone.
   const Certificate again = ComputeCertificate(*p, sol.cert.upper_bound_y, sol.X, 0.0);
   EXPECT_EQ(again.safe_upper_bound, sol.cert.safe_upper_bound);

@@ -161,7 +161,19 @@ TEST(SimilarityRelaxation, YBoundHoldsForTheTruthAndTheRelaxedOptimum) {
       const sdp::Solution sol = sdp::Solve(p);
       ASSERT_TRUE(sdp::IsOptimal(sol.status)) << sol.message;
       EXPECT_LE(sol.y.lpNorm<Eigen::Infinity>(), layout.y_bound) << trial;
-      EXPECT_TRUE(std::isfinite(sol.cert.safe_lower_bound)) << trial;
+      // With the bound passed, as the module does, the lower bound is a proof: at most the
+      // planted outliers among the free points.
+      sdp::Settings with_bound;
+      with_bound.y_bound = layout.y_bound;
+      const sdp::Solution sb = sdp::Solve(p, with_bound);
+      ASSERT_TRUE(sdp::IsOptimal(sb.status)) << sb.message;
+      int free_outliers = 0;
+      for (int i = 0; i < 14; ++i) {
+        const bool in = std::binary_search(scene.inliers.begin(), scene.inliers.end(), i);
+        if (state[i] == bnb::Fix::Free && !in) ++free_outliers;
+      }
+      EXPECT_TRUE(std::isfinite(sb.cert.safe_lower_bound)) << trial;
+      EXPECT_LE(sb.cert.safe_lower_bound, free_outliers + 1e-9) << trial;
     }
     RelaxationOptions no_lmi;
     no_lmi.use_lmi = false;

@@ -64,9 +64,16 @@ double CubeSocp(const AbsolutePoseData& data, const PoseGeometry& geo, const std
   p.A0.Add(1, 0, 0, -1e6);
   *used = 0;
   int block = 2;
+  // Bound on |y|_inf at every optimum, for the solver's y_bound (then the safe lower bound is
+  // a proof): |C|_inf <= |c0|_inf + r from the ball; each cone below gives
+  // s >= -k_i |X_i - C| >= -k_i (|X_i| + |c0| + r) with k_i = eps or tan(beta_i); and s* is at
+  // most the s that C = c0 needs (evaluated after the loop), or the cap 1e6.
+  const double reach = geo.domain.center.norm() + geo.domain.radius;
+  double y_bound = geo.domain.center.cwiseAbs().maxCoeff() + geo.domain.radius;
   for (int i : idx) {
     const Eigen::Vector3d& X = data.points[i];
     if (exact) {
+      y_bound = std::max(y_bound, data.epsilon * (X.norm() + reach));
       // (eps e3'R_c (X - C) + s, A R_c (X - C)) in SOC(3).
       const Eigen::Matrix<double, 2, 3> AR = geo.A[i] * Rc;
       const Eigen::RowVector3d e3R = Rc.row(2);
@@ -87,6 +94,7 @@ double CubeSocp(const AbsolutePoseData& data, const PoseGeometry& geo, const std
       Eigen::Vector3d e1 = w.unitOrthogonal();
       Eigen::Vector3d e2 = w.cross(e1);
       const double tb = std::tan(beta);
+      y_bound = std::max(y_bound, tb * (X.norm() + reach));
       p.cones.push_back({sdp::ConeKind::SecondOrder, 3});
       for (int c = 0; c < 3; ++c) {
         p.A[c].Add(block, 0, 0, -tb * w[c]);
@@ -103,7 +111,21 @@ double CubeSocp(const AbsolutePoseData& data, const PoseGeometry& geo, const std
   }
   if (*used == 0) return -HUGE_VAL;
   p.Normalize();
-  const sdp::Solution sol = sdp::Solve(p);
+  {
+    // s needed by the feasible C = c0: per cone, |z_1:| - z_0 at y = (c0, 0).
+    sdp::BlockMatrix Z = sdp::BlockMatrix::Zeros(p.cones);
+    sdp::AddTo(p.cones, p.A0, -1.0, &Z);
+    for (int r = 0; r < 3; ++r) sdp::AddTo(p.cones, p.A[r], geo.domain.center[r], &Z);
+    double s_needed = 0.0;
+    for (int k = 2; k < block; ++k) {
+      const Eigen::VectorXd z = Z.blocks[k].col(0);
+      s_needed = std::max(s_needed, z.tail(z.size() - 1).norm() - z[0]);
+    }
+    y_bound = std::max(y_bound, std::min(1e6, s_needed));
+  }
+  sdp::Settings settings;
+  settings.y_bound = (1.0 + 1e-6) * y_bound + 1e-12;
+  const sdp::Solution sol = sdp::Solve(p, settings);
   if (sol.y.size() == 4 && sol.y.allFinite()) *C = sol.y.head<3>();
   return sol.cert.safe_lower_bound;
 }

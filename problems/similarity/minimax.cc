@@ -118,7 +118,22 @@ double MinimaxLowerBound(const SimilarityData& data, const std::vector<int>& idx
     ++block;
   }
   p.Normalize();
-  const sdp::Solution sol = sdp::Solve(p);
+  // With the LMI every optimal y is bounded, which makes the safe lower bound a proof:
+  // (S, t) = 0 is feasible (0 is in alpha conv SO(3)) with theta = max |v_i|, so the optimal
+  // theta* is at most that; |S_ij| <= alpha <= scale_max; one cone then bounds t:
+  // |t|_inf <= theta* + scale_max |u_i| + |v_i|_inf.  Without the LMI S is bounded only through
+  // the data and no y_bound is given.
+  sdp::Settings settings;
+  if (use_lmi) {
+    double theta_max = 0.0, t_max = std::numeric_limits<double>::infinity();
+    for (int i : idx) theta_max = std::max(theta_max, data.target[i].norm());
+    for (int i : idx) {
+      t_max = std::min(t_max, theta_max + data.scale_max * data.source[i].norm() +
+                                  data.target[i].cwiseAbs().maxCoeff());
+    }
+    settings.y_bound = (1.0 + 1e-6) * std::max({1.0, data.scale_max, theta_max, t_max});
+  }
+  const sdp::Solution sol = sdp::Solve(p, settings);
   return sol.cert.safe_lower_bound;
 }
 

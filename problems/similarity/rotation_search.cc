@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <queue>
 
 #include <Eigen/Geometry>
@@ -52,7 +53,25 @@ double RelaxedMinimax(const SimilarityData& data, const std::vector<Eigen::Vecto
     }
   }
   p.Normalize();
-  const sdp::Solution sol = sdp::Solve(p);
+  // Every optimal y is bounded, which makes the safe lower bound a proof: (s, t) = (smin, 0)
+  // is feasible with theta <= max (smin |u_i| + |v_i|), so theta* is at most that; each cone
+  // gives theta >= -s b |u_i| >= -smax b |u_i|; and one cone bounds t:
+  // |t|_inf <= theta* + smax (1 + b) |u_i| + |v_i|_inf.
+  double theta_max = 0.0, theta_min = 0.0, t_max = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < u.size(); ++i) {
+    theta_max = std::max(theta_max, data.scale_min * u[i].norm() + v[i].norm());
+    theta_min = std::max(theta_min, data.scale_max * b * u[i].norm());
+  }
+  for (size_t i = 0; i < u.size(); ++i) {
+    t_max = std::min(t_max, theta_max + data.scale_max * (1.0 + b) * u[i].norm() +
+                                v[i].cwiseAbs().maxCoeff());
+  }
+  sdp::Settings settings;
+  if (std::isfinite(t_max)) {
+    settings.y_bound =
+        (1.0 + 1e-6) * std::max({1.0, data.scale_max, theta_max, theta_min, t_max});
+  }
+  const sdp::Solution sol = sdp::Solve(p, settings);
   if (sol.y.size() == 5 && sol.y.allFinite()) {
     *s = std::clamp(sol.y[0], data.scale_min, data.scale_max);
     *t = sol.y.segment<3>(1);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "problems/similarity/incumbent_search.h"
+#include "problems/similarity/minimax.h"
 #include "problems/similarity/relaxation.h"
 #include "problems/similarity/similarity_module.h"
 #include "problems/similarity/solve_similarity.h"
@@ -180,6 +181,31 @@ TEST(SimilarityRelaxation, YBoundHoldsForTheTruthAndTheRelaxedOptimum) {
     RelaxationLayout layout;
     BuildRelaxation(scene.data, std::vector<bnb::Fix>(14, bnb::Fix::Free), no_lmi, &layout);
     EXPECT_EQ(layout.y_bound, 0.0) << "without the LMI no bound is claimed";
+  }
+}
+
+TEST(SimilarityMinimax, LowerBoundIsBelowTheTruthAndProvesOutlierSetsInfeasible) {
+  // The SDP minimax bound (solved with a y_bound from its feasible set) must stay below the
+  // planted similarity's largest residual on planted inliers, and exceed epsilon once an
+  // outlier (moved far away) joins the set.
+  auto rng = TestRng();
+  for (int trial = 0; trial < 4; ++trial) {
+    const auto scene = PlantedScene(rng, 12, 0.25);
+    const std::vector<double> res = Residuals(scene.data, scene.truth);
+    double truth_max = 0.0;
+    for (int i : scene.inliers) truth_max = std::max(truth_max, res[i]);
+    const double lb = MinimaxLowerBound(scene.data, scene.inliers, /*use_lmi=*/true);
+    ASSERT_TRUE(std::isfinite(lb)) << trial;
+    EXPECT_LE(lb, truth_max) << trial;
+    int outlier = -1;
+    for (int i = 0; i < 12 && outlier < 0; ++i) {
+      if (!std::binary_search(scene.inliers.begin(), scene.inliers.end(), i)) outlier = i;
+    }
+    ASSERT_GE(outlier, 0);
+    std::vector<int> with_outlier = scene.inliers;
+    with_outlier.push_back(outlier);
+    std::sort(with_outlier.begin(), with_outlier.end());
+    EXPECT_GT(MinimaxLowerBound(scene.data, with_outlier, true), scene.data.epsilon) << trial;
   }
 }
 

@@ -18,6 +18,7 @@ namespace certigeo::sdp {
 namespace {
 
 namespace fs = std::filesystem;
+using certigeo::sdp::testing::OneByOneProblem;
 using certigeo::sdp::testing::TestRng;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -44,12 +45,7 @@ TEST(Certificate, RoundingCannotMakeAnInfeasibleYAnUpperBound) {
 
 TEST(Certificate, ClearlyFeasibleYIsAnUpperBoundWithItsRounding) {
   // min y s.t. y - 1 >= 0 at y = 2: Z = 1, far inside.
-  ConicProblem p;
-  p.cones = {{ConeKind::PSD, 1}};
-  p.c = Eigen::VectorXd::Ones(1);
-  p.A0.Add(0, 0, 0, 1.0);
-  p.A.resize(1);
-  p.A[0].Add(0, 0, 0, 1.0);
+  const ConicProblem p = OneByOneProblem();
   const Eigen::VectorXd y = Eigen::VectorXd::Constant(1, 2.0);
   const Certificate cert = ComputeCertificate(p, y, BlockMatrix::Zeros(p.cones), 0.0);
   EXPECT_GT(cert.safe_upper_bound, 2.0);  // c'y = 2 exactly, plus its rounding allowance
@@ -155,19 +151,6 @@ TEST(Certificate, YBoundMustBeFinite) {
   EXPECT_FALSE(s.Validate(&why));
   s.y_bound = 5.0;
   EXPECT_TRUE(s.Validate(&why)) << why;
-}
-
-TEST(Certificate, VerifiedDualRayLeavesNoLowerBound) {
-  // min -y s.t. [[y, 0], [0, 1]] >= 0 is unbounded below: no finite lower bound exists.
-  ConicProblem p;
-  p.cones = {{ConeKind::PSD, 2}};
-  p.c = -Eigen::VectorXd::Ones(1);
-  p.A.resize(1);
-  p.A[0].Add(0, 0, 0, 1.0);
-  p.A0.Add(0, 1, 1, -1.0);
-  const Solution sol = Solve(p);
-  ASSERT_EQ(sol.status, Status::DualInfeasible) << sol.message;
-  EXPECT_EQ(sol.cert.safe_lower_bound, -kInf);
 }
 
 TEST(Certificate, UpperBoundWitnessReproducesItsBound) {

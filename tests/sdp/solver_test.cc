@@ -1,5 +1,7 @@
 // Known-answer cases for the interior-point solver: every cone kind, mixed blocks,
 // infeasibility in both senses, certificates, and workspace reuse.
+#include <limits>
+
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
@@ -11,6 +13,7 @@
 namespace certigeo::sdp {
 namespace {
 
+using certigeo::sdp::testing::OneByOneProblem;
 using certigeo::sdp::testing::TestRng;
 
 // Every optimal result must pass the independent check.
@@ -19,16 +22,6 @@ void ExpectVerified(const ConicProblem& p, const Solution& sol, const Settings& 
   EXPECT_TRUE(VerifyCertificate(p, sol, s, &why)) << why;
 }
 
-// min y s.t. y - 1 >= 0  (PSD 1x1); value 1.
-ConicProblem OneByOneProblem() {
-  ConicProblem p;
-  p.cones = {{ConeKind::PSD, 1}};
-  p.c = Eigen::VectorXd::Ones(1);
-  p.A0.Add(0, 0, 0, 1.0);
-  p.A.resize(1);
-  p.A[0].Add(0, 0, 0, 1.0);
-  return p;
-}
 
 TEST(Solver, OneByOne) {
   const ConicProblem p = OneByOneProblem();
@@ -154,6 +147,9 @@ TEST(Solver, PrimalInfeasibleInSdpaSense) {
   EXPECT_EQ(sol.status, Status::PrimalInfeasible) << sol.message;
   EXPECT_LT(sol.cert.ray_residual, 1e-8);
   ExpectVerified(p, sol);
+  // No feasible y: no upper bound and no witness.
+  EXPECT_EQ(sol.cert.safe_upper_bound, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(sol.cert.upper_bound_y.size(), 0);
 }
 
 TEST(Solver, DualInfeasibleInSdpaSense) {
@@ -168,6 +164,8 @@ TEST(Solver, DualInfeasibleInSdpaSense) {
   EXPECT_EQ(sol.status, Status::DualInfeasible) << sol.message;
   EXPECT_LT(sol.cert.ray_residual, 1e-8);
   ExpectVerified(p, sol);
+  // Unbounded below: no finite lower bound may be claimed.
+  EXPECT_EQ(sol.cert.safe_lower_bound, -std::numeric_limits<double>::infinity());
 }
 
 TEST(Solver, InvalidInputIsReported) {

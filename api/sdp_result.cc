@@ -25,6 +25,14 @@ nlohmann::json SdpResultJson(const sdp::ConicProblem& problem, const sdp::Soluti
   j["min_eig_Z"] = Number(c.min_eig_Z);
   j["safe_lower_bound"] = Number(c.safe_lower_bound);
   j["safe_upper_bound"] = Number(c.safe_upper_bound);
+  // Which y proves the upper bound: the returned one, or one of the solver's last iterates
+  // (Certificate::upper_bound_y; the final y can sit on the boundary within rounding).
+  if (c.upper_bound_y.size() == 0) {
+    j["safe_upper_bound_witness"] = nullptr;
+  } else {
+    j["safe_upper_bound_witness"] =
+        c.upper_bound_y == solution.y ? "returned_y" : "earlier_iterate";
+  }
   j["ray_residual"] = Number(c.ray_residual);
   nlohmann::json ex = nlohmann::json::array(), ez = nlohmann::json::array();
   for (double v : c.block_min_eig_X) ex.push_back(Number(v));

@@ -31,12 +31,18 @@ TEST(CliSdp, JsonContractOnBundledTheta1) {
   EXPECT_EQ(j["status"], "solved");
   EXPECT_NEAR(j["primal_objective"].get<double>(), 23.0, 1e-6);  // SDPLIB: 2.300000e+01
   EXPECT_TRUE(j["certificate_verified"].get<bool>());
+  // theta1's upper bound is proven, by the returned y or an earlier iterate.
+  ASSERT_TRUE(j["safe_upper_bound"].is_number());
+  const std::string witness = j["safe_upper_bound_witness"].get<std::string>();
+  EXPECT_TRUE(witness == "returned_y" || witness == "earlier_iterate") << witness;
 }
 
 TEST(CliSdp, InfeasibleProblemsAreCertifiedAnswers) {
   CliOut r = RunCli("sdp " + Bundled("infd1.dat-s") + " --json");
   EXPECT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "dual_infeasible");
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "dual_infeasible");
+  EXPECT_TRUE(j["safe_lower_bound"].is_null()) << "(P) is unbounded below: no lower bound";
 }
 
 TEST(CliSdp, BadInputExitsTwoWithFileAndLine) {

@@ -29,6 +29,8 @@ def test_control1_certified_at_the_published_optimum():
     assert r.objective == r.primal_objective
     assert r.gap_rel < 1e-7
     assert r.safe_upper_bound >= r.primal_objective - 1e-9
+    # control1's final y is on the boundary of K within rounding: an earlier iterate proves it.
+    assert r["safe_upper_bound_witness"] == "earlier_iterate"
     assert r.num_blocks == 2 and r.num_vars == 21
     assert len(r.X) == 2 and r.X[0].shape == (10, 10) and r.X[1].shape == (5, 5)
     assert r.y.shape == (21,)

@@ -27,7 +27,8 @@ void IpmState::Allocate(const CompiledProblem& cp) {
   const int m = cp.m;
   std::vector<Cone> cones;
   for (const auto& b : cp.blocks) cones.push_back(b.cone);
-  for (BlockMatrix* bm : {&X, &Z, &dX, &dZ, &dX_aff, &dZ_aff, &Rz, &HRz, &G, &T, &op_in, &op_out}) {
+  for (BlockMatrix* bm :
+       {&X, &Z, &dX, &dZ, &dX_aff, &dZ_aff, &Rz, &HRz, &G, &T, &op_in, &op_out}) {
     *bm = BlockMatrix::Zeros(cones);
   }
   y = dy = dy_aff = Eigen::VectorXd::Zero(m);

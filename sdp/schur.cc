@@ -147,10 +147,9 @@ void AddPsdSchur(const CompiledBlock& block, const Eigen::MatrixXd& X, const Eig
       // (X A_q Zinv)(a, b) = sum_j XA(j, a) Zc(j, b) over the k distinct columns c_j of A_q,
       // with XA(j, a) = (X A_q)(a, c_j) and Zc(j, b) = Zinv(c_j, b); then
       // M_pq = sum_{(a,b,v) in A_p} v XA(:, a) . Zc(:, b): k flops per entry of A_p instead of
-      // nnz(A_q).  Both k x n panels live in the top rows of the n x n scratch matrices, so
-      // every column is a contiguous k-vector.
-      // Raw arrays: at these sizes (k <= 2 nnz, often 2-6) Eigen's dynamic-size dot costs more
-      // in dispatch than in flops.
+      // nnz(A_q).  Both k x n panels are stored with leading dimension k in the n x n scratch
+      // buffers, so every column is a contiguous k-vector.  Raw arrays: at these sizes
+      // (k <= 2 nnz, often 2-6) Eigen's dynamic-size dot costs more in dispatch than in flops.
       const int k = static_cast<int>(cq.cols.size());
       const int n = static_cast<int>(X.rows());
       double* xa = work->data();

@@ -20,6 +20,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 // Multiple of n eps |X|_F accepted below zero for the smallest eigenvalue of a block of X.
 constexpr double kEigRoundoffFactor = 16.0;
+
+// The eigensolver's error on a PSD block B: kEigRoundoffFactor n eps ||B||_F.
+double PsdEigRoundoff(const Cone& cone, const Eigen::MatrixXd& B) {
+  return kEigRoundoffFactor * cone.dim * kEps * B.norm();
+}
 // Without Settings::y_bound, the largest shift of a block of X into K, relative to
 // 1 + ||X_k||_F, that the lower bound accepts.
 constexpr double kShiftWithoutYBound = 1e-8;
@@ -126,7 +131,7 @@ double CertifiedConeEig(const Cone& cone, const Eigen::MatrixXd& computed, doubl
   switch (cone.kind) {
     case ConeKind::PSD:
       // Backward error of the eigensolver (the margin VerifyCertificate allows) plus Weyl.
-      return computed_eig - kEigRoundoffFactor * cone.dim * kEps * computed.norm() - err;
+      return computed_eig - PsdEigRoundoff(cone, computed) - err;
     case ConeKind::SecondOrder:
       // x0 - |x1| moves by at most |err0| + |err1| <= sqrt(2) |err|; the norm is computed
       // with relative error (n + 2) eps.
@@ -427,10 +432,9 @@ bool VerifyCertificate(const ConicProblem& p, const Solution& sol, const Setting
   for (size_t k = 0; k < p.cones.size(); ++k) {
     const ConeKind kind = p.cones[k].kind;
     if (kind == ConeKind::Zero) continue;
-    const double eps = std::numeric_limits<double>::epsilon();
     const double allowed =
-        kind == ConeKind::PSD          ? kEigRoundoffFactor * p.cones[k].dim * eps * sol.X.blocks[k].norm()
-        : kind == ConeKind::SecondOrder ? 4.0 * eps * sol.X.blocks[k].norm()
+        kind == ConeKind::PSD          ? PsdEigRoundoff(p.cones[k], sol.X.blocks[k])
+        : kind == ConeKind::SecondOrder ? 4.0 * kEps * sol.X.blocks[k].norm()
                                         : 0.0;
     if (!(c.block_min_eig_X[k] >= -allowed)) {
       *why = "X is outside its cone (block " + std::to_string(k) + " min eigenvalue " +

@@ -128,8 +128,7 @@ double MinimaxLowerBound(const SimilarityData& data, const std::vector<int>& idx
     double theta_max = 0.0, t_max = std::numeric_limits<double>::infinity();
     for (int i : idx) theta_max = std::max(theta_max, data.target[i].norm());
     for (int i : idx) {
-      t_max = std::min(t_max, theta_max + data.scale_max * data.source[i].norm() +
-                                  data.target[i].cwiseAbs().maxCoeff());
+      t_max = std::min(t_max, TranslationBound(data, i, theta_max));
     }
     settings.y_bound = (1.0 + 1e-6) * std::max({1.0, data.scale_max, theta_max, t_max});
   }

@@ -27,6 +27,10 @@ std::vector<double> BigM(const SimilarityData& data, const std::vector<int>& anc
   return m;
 }
 
+double TranslationBound(const SimilarityData& data, int i, double radius) {
+  return radius + data.scale_max * data.source[i].norm() + data.target[i].cwiseAbs().maxCoeff();
+}
+
 sdp::ConicProblem BuildRelaxation(const SimilarityData& data, const std::vector<bnb::Fix>& state,
                                   const RelaxationOptions& options, RelaxationLayout* layout) {
   const int n = data.size();
@@ -100,8 +104,7 @@ sdp::ConicProblem BuildRelaxation(const SimilarityData& data, const std::vector<
       const double m_i = layout->z_var[i] >= 0 ? (faithful ? global_m : big_m[i]) : 0.0;
       const double radius = faithful ? std::sqrt(data.epsilon * data.epsilon + m_i)
                                      : data.epsilon + m_i;
-      t_bound = std::min(t_bound, radius + data.scale_max * data.source[i].norm() +
-                                      data.target[i].cwiseAbs().maxCoeff());
+      t_bound = std::min(t_bound, TranslationBound(data, i, radius));
     }
     if (std::isfinite(t_bound)) {
       // A relative margin for the rounding of this arithmetic; a looser bound only weakens

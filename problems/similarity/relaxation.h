@@ -45,6 +45,10 @@ struct RelaxationOptions {
 /// with scale <= scale_max that has an inlier in `anchors` (all points when empty).
 std::vector<double> BigM(const SimilarityData& data, const std::vector<int>& anchors);
 
+/// |t|_inf <= ||S u_i + t - v_i|| + ||S u_i|| + |v_i|_inf for S in scale_max conv SO(3): the
+/// bound on t that one residual cone of radius `radius` gives (for RelaxationLayout::y_bound).
+double TranslationBound(const SimilarityData& data, int i, double radius);
+
 /// Builds the relaxation of `node` (state: Zero = inlier, One = outlier).
 sdp::ConicProblem BuildRelaxation(const SimilarityData& data, const std::vector<bnb::Fix>& state,
                                   const RelaxationOptions& options, RelaxationLayout* layout);

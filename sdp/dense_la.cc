@@ -7,6 +7,7 @@
 
 extern "C" {
 void openblas_set_num_threads(int num_threads) __attribute__((weak));
+int blas_thread_shutdown_(void) __attribute__((weak));
 void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
             const double* alpha, const double* a, const int* lda, const double* b, const int* ldb,
             const double* beta, double* c, const int* ldc);
@@ -28,6 +29,12 @@ void ConfigureBlasThreads() {
     if (std::getenv("OPENBLAS_NUM_THREADS") || std::getenv("OMP_NUM_THREADS")) return;
     // Weak: present only when the LAPACK provider is OpenBLAS (Debian's alternatives).
     if (openblas_set_num_threads) openblas_set_num_threads(1);
+    // OpenBLAS starts its worker threads when it is loaded, and each one spins (sched_yield)
+    // for ~2^28 cycles before it sleeps: ~0.1 s of a core per process (perf, `bench sdp`),
+    // taken from the branch and bound's other worker on a 2-core machine.  Single-threaded
+    // calls never wake them, so stop them; OpenBLAS starts them again by itself if a caller
+    // raises the thread count later (the same path it takes after fork()).
+    if (openblas_set_num_threads && blas_thread_shutdown_) blas_thread_shutdown_();
   });
 }
 

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "sdp/dense_la.h"
 
 extern "C" {
@@ -89,6 +93,39 @@ void FormDenseProductSmall(const BlockCoef& coef, const double* X, const double*
   }
 }
 
+// sum_j u[j] w[j], added in the order j = 0, 1, ...: the same bits as the plain loop from 0.0
+// (0.0 + x == x except for x = -0.0, which only the sign of a zero dot can tell, and the caller
+// adds the dot into a sum that starts at +0.0).  The products are formed two at a time from
+// 16-byte loads: the dots are only a few terms long, and the scalar loop spent its time on one
+// load per operand and one dependent add more.
+double OrderedDot(const double* u, const double* w, int k) {
+  double d = 0.0;
+  for (int j = 0; j < k; ++j) d += u[j] * w[j];
+  return d;
+}
+
+template <int K>
+double OrderedDot(const double* u, const double* w) {
+#if defined(__SSE2__)
+  if constexpr (K == 1) {
+    return u[0] * w[0];
+  } else {
+    __m128d p = _mm_mul_pd(_mm_loadu_pd(u), _mm_loadu_pd(w));
+    double d = _mm_cvtsd_f64(p) + _mm_cvtsd_f64(_mm_unpackhi_pd(p, p));
+    int j = 2;
+    for (; j + 1 < K; j += 2) {
+      p = _mm_mul_pd(_mm_loadu_pd(u + j), _mm_loadu_pd(w + j));
+      d += _mm_cvtsd_f64(p);
+      d += _mm_cvtsd_f64(_mm_unpackhi_pd(p, p));
+    }
+    if (j < K) d += u[j] * w[j];
+    return d;
+  }
+#else
+  return OrderedDot(u, w, K);
+#endif
+}
+
 // M_pq += <A_p, X A_q Z^-1> for the entrywise coefs p <= q, from the k x n panels xa (X A_q on
 // the columns of A_q) and zc (those rows of Z^-1).  K > 0 fixes k at compile time: the k-term
 // dots are then unrolled (same summation order, so the same result as K = 0).
@@ -104,9 +141,7 @@ void SparsePairs(const std::vector<BlockCoef>& coefs, size_t q, const double* xa
     for (const auto& ep : cp.full) {
       const double* u = xa + ep.row * k;
       const double* w = zc + ep.col * k;
-      double d = 0.0;
-      for (int j = 0; j < k; ++j) d += u[j] * w[j];
-      s += ep.value * d;
+      s += ep.value * (K > 0 ? OrderedDot<K>(u, w) : OrderedDot(u, w, k));
     }
     AddUpper(M, cp.var, var_q, s);
   }

@@ -12,6 +12,8 @@ void dgemm_(const char* transa, const char* transb, const int* m, const int* n, 
             const double* alpha, const double* a, const int* lda, const double* b, const int* ldb,
             const double* beta, double* c, const int* ldc);
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info);
+void dtrtri_(const char* uplo, const char* diag, const int* n, double* a, const int* lda,
+             int* info);
 void dpotri_(const char* uplo, const int* n, double* a, const int* lda, int* info);
 void dsygst_(const int* itype, const char* uplo, const int* n, double* a, const int* lda,
              const double* b, const int* ldb, int* info);
@@ -78,6 +80,15 @@ bool InverseFromCholeskyLower(const Eigen::MatrixXd& L, Eigen::MatrixXd* Zinv) {
     for (int i = 0; i < j; ++i) a[i + static_cast<long>(j) * n] = a[j + static_cast<long>(i) * n];
   }
   return true;
+}
+
+bool InvertLowerTriangular(const Eigen::MatrixXd& L, Eigen::MatrixXd* Linv) {
+  *Linv = L;
+  const int n = static_cast<int>(L.rows());
+  if (n == 0) return true;
+  int info = 0;
+  dtrtri_("L", "N", &n, Linv->data(), &n, &info);
+  return info == 0;
 }
 
 void EigWorkspace::Allocate(int order) {

@@ -35,6 +35,10 @@ bool CholeskyLowerLapack(const Eigen::MatrixXd& A, Eigen::MatrixXd* L);
 /// Zinv = (L L')^-1 from a lower Cholesky factor (dpotri), both triangles filled.
 bool InverseFromCholeskyLower(const Eigen::MatrixXd& L, Eigen::MatrixXd* Zinv);
 
+/// Linv = L^-1 for a lower triangular L (dtrtri); the strict upper part of L must be zero, and
+/// stays zero in Linv.  False if L is singular.
+bool InvertLowerTriangular(const Eigen::MatrixXd& L, Eigen::MatrixXd* Linv);
+
 /// Workspace of SmallestEigenvalueCongruence, sized once for order n.
 struct EigWorkspace {
   int n = 0;

@@ -14,6 +14,10 @@ namespace certigeo::sdp::internal {
 /// Per-block scaling data of the current iterate.
 struct BlockScaling {
   Eigen::MatrixXd LX, LZ, Zinv;             // PSD: Cholesky factors, Z^-1
+  // PSD blocks of order kBlasMinDim..kEigMinDim-1: L^-1 of each factor for the step-length
+  // congruences, formed when MaxSteps first needs it in an iterate (LZ^-1 comes free with Z^-1).
+  Eigen::MatrixXd LXinv, LZinv;
+  bool lxinv_valid = false, lzinv_valid = false;
   Eigen::VectorXd h;                        // Nonnegative: x / z
   SocScaling soc;                           // SecondOrder: NT scaling
   Eigen::VectorXd u;                        // SecondOrder: W^-2 = (2 u u' - J) inv_eta2

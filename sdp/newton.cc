@@ -45,6 +45,8 @@ void IpmState::Allocate(const CompiledProblem& cp) {
     switch (block.cone.kind) {
       case ConeKind::PSD:
         sc.LX = sc.LZ = sc.Zinv = Eigen::MatrixXd::Zero(n, n);
+        if (n >= kBlasMinDim && n < kEigMinDim) sc.LXinv = sc.LZinv = sc.LX;
+        sc.lxinv_valid = sc.lzinv_valid = false;
         sc.work1 = sc.work2 = sc.work3 = Eigen::MatrixXd::Zero(n, n);
         if (n >= kEigMinDim) {
           sc.eigws.Allocate(n);
@@ -249,6 +251,7 @@ bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s) {
     switch (block.cone.kind) {
       case ConeKind::PSD: {
         if (!CholeskyLower(X, &sc.LX) || !CholeskyLower(Z, &sc.LZ)) return false;
+        sc.lxinv_valid = sc.lzinv_valid = false;
         if (block.cone.dim <= kSmallInverseDim) {
           InverseFromCholeskySmall(sc.LZ.data(), block.cone.dim, sc.Zinv.data());
         } else if (block.cone.dim >= kCholMinDim) {
@@ -256,6 +259,10 @@ bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s) {
         } else {
           sc.Zinv.setIdentity();
           sc.LZ.triangularView<Eigen::Lower>().solveInPlace(sc.Zinv);
+          if (block.cone.dim >= kBlasMinDim) {
+            sc.LZinv = sc.Zinv;  // L^-1, kept for the step lengths
+            sc.lzinv_valid = true;
+          }
           sc.LZ.triangularView<Eigen::Lower>().transpose().solveInPlace(sc.Zinv);
         }
         AddPsdSchur(block, X, sc.Zinv, &s->M, &sc.work1, &sc.work2);
@@ -723,6 +730,28 @@ void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, Bl
 
 namespace {
 
+// S = L^-1 D L^-T (lower triangle used).  From order kBlasMinDim: two dgemm products with an
+// explicit L^-1 (formed once per factor and iterate, shared by the predictor's and the
+// corrector's step) instead of two triangular solves with n right-hand sides, which at these
+// orders cost 4x the products (rand22: 3.3 against 0.8 us per congruence).
+void FormCongruence(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D, Eigen::MatrixXd* Linv,
+                    bool* linv_valid, Eigen::MatrixXd* tmp, Eigen::MatrixXd* S) {
+  const Eigen::Index n = L.rows();
+  if (n < kBlasMinDim || n >= kEigMinDim) {
+    FormCongruenceSmall(L, D, S);
+    return;
+  }
+  if (!*linv_valid) {
+    if (!InvertLowerTriangular(L, Linv)) {
+      FormCongruenceSmall(L, D, S);
+      return;
+    }
+    *linv_valid = true;
+  }
+  Gemm(false, false, 1.0, *Linv, D, 0.0, tmp);
+  Gemm(false, true, 1.0, *tmp, *Linv, 0.0, S);
+}
+
 double StepFromEigenvalue(double lmin) {
   if (!std::isfinite(lmin)) return 0.0;
   return lmin < 0.0 ? -1.0 / lmin : kInfStep;
@@ -773,13 +802,13 @@ void MaxSteps(const CompiledProblem& cp, IpmState* s, const BlockMatrix& dX, con
           double lo = 0.0, hi = 0.0;
           sc.step_lo_x = sc.step_lo_z = kInfStep;  // a capped side needs no eigenvalue
           if (!x_cap) {
-            FormCongruenceSmall(sc.LX, dX.blocks[k], &sc.work1);
+            FormCongruence(sc.LX, dX.blocks[k], &sc.LXinv, &sc.lxinv_valid, &sc.work3, &sc.work1);
             CongruenceBounds(sc.work1, &lo, &hi);
             sc.step_lo_x = StepFromEigenvalue(lo);
             ax = std::min(ax, StepFromEigenvalue(hi));
           }
           if (!z_cap) {
-            FormCongruenceSmall(sc.LZ, dZ.blocks[k], &sc.work2);
+            FormCongruence(sc.LZ, dZ.blocks[k], &sc.LZinv, &sc.lzinv_valid, &sc.work3, &sc.work2);
             CongruenceBounds(sc.work2, &lo, &hi);
             sc.step_lo_z = StepFromEigenvalue(lo);
             az = std::min(az, StepFromEigenvalue(hi));

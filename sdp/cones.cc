@@ -181,6 +181,7 @@ double SmallestEigenvalueTridiagonal(int n, const double* d, double* e) {
   // step leaving it is replaced by bisection.  The pivot recurrence q_i = d_i - x - e_i^2 /
   // q_{i-1} also gives q_i' and q_i'', hence g = (log|p|)' and h = (log|p|)''.
   double x = lo;
+  bool probed = false;
   const double nd = static_cast<double>(n);
   for (int iter = 0; iter < 200; ++iter) {
     const double tol = 4.0 * kEps * std::max(std::abs(lo), std::abs(hi)) + abstol;
@@ -216,7 +217,16 @@ double SmallestEigenvalueTridiagonal(int n, const double* d, double* e) {
       const double disc = std::max(0.0, (nd - 1.0) * (-nd * h - g * g));
       const double step = nd / (std::sqrt(disc) - g);
       if (step <= tol) return x + step;
-      if (x + step < hi) next = x + step;
+      if (x + step < hi) {
+        next = x + step;
+      } else if (!probed) {
+        // Laguerre from below never passes the smallest root, yet this step reaches hi (an
+        // upper bound on it): the root sits at hi within rounding.  Bisection would crawl to it
+        // from lo, one halving per sweep (up to 30 sweeps on rand22); a probe just below hi
+        // closes the bracket in one.  Once: if the root is lower after all, bisect as before.
+        next = hi - 0.5 * tol;
+        probed = true;
+      }
     }
     if (next <= lo || next >= hi) return 0.5 * (lo + hi);
     x = next;

@@ -175,5 +175,35 @@ TEST(SmallestEigenvalueTridiagonal, MatchesEigenAndNeverOvershoots) {
   }
 }
 
+// A cluster at the bottom of the spectrum (a predictor direction near -X gives S ~ -I): the
+// case where Laguerre's step reaches the bracket's upper end and the solver probes just below
+// it instead of bisecting.
+TEST(SmallestEigenvalueTridiagonal, ClusterAtTheBottom) {
+  std::mt19937_64 rng = TestRng();
+  std::normal_distribution<double> g;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 20 + trial % 21;
+    Eigen::VectorXd lambda(n);
+    for (int i = 0; i < n; ++i) {
+      lambda[i] = i < n - 5 ? -1.0 + std::pow(10.0, -3 - trial % 10) * g(rng) : 3.0 + g(rng);
+    }
+    const Eigen::MatrixXd Q = Eigen::MatrixXd::Random(n, n).householderQr().householderQ();
+    const Eigen::MatrixXd S = Q * lambda.asDiagonal() * Q.transpose();
+    const Eigen::Tridiagonalization<Eigen::MatrixXd> tri(S);
+    Eigen::VectorXd d = tri.diagonal();
+    Eigen::VectorXd e = tri.subDiagonal();
+    Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, n);
+    T.diagonal() = d;
+    for (int i = 0; i + 1 < n; ++i) T(i, i + 1) = T(i + 1, i) = e[i];
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(T, Eigen::EigenvaluesOnly);
+    const double ref = eig.eigenvalues()[0];
+    const double tol = 64.0 * std::numeric_limits<double>::epsilon() *
+                       eig.eigenvalues().cwiseAbs().maxCoeff();
+    const double got = SmallestEigenvalueTridiagonal(n, d.data(), e.data());
+    EXPECT_NEAR(got, ref, tol) << "trial " << trial << " n " << n;
+    EXPECT_LE(got, ref + tol) << "trial " << trial;
+  }
+}
+
 }  // namespace
 }  // namespace certigeo::sdp::internal

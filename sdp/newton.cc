@@ -131,8 +131,9 @@ inline void MulSmall(const double* A, const double* B, int n, double* C) {
   }
 }
 
-// out = 0.5 (out + out') in place.
-inline void SymmetrizeSmall(double* out, int n) {
+// out = 0.5 (out + out') in place, one pass over the lower triangle: each pair (i, j), (j, i)
+// gets the same rounded value as Eigen's out = 0.5 (out + out.transpose()) (addition commutes).
+inline void SymmetrizeInPlace(double* out, int n) {
   for (int j = 0; j < n; ++j) {
     out[j + j * n] = (out[j + j * n] + out[j + j * n]) * 0.5;
     for (int i = j + 1; i < n; ++i) {
@@ -150,7 +151,7 @@ void SymTripleProduct(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const 
     const int n = static_cast<int>(A.rows());
     MulSmall(A.data(), B.data(), n, work->data());
     MulSmall(work->data(), C.data(), n, out->data());
-    SymmetrizeSmall(out->data(), n);
+    SymmetrizeInPlace(out->data(), n);
     return;
   }
   if (A.rows() >= kBlasMinDim) {
@@ -160,9 +161,7 @@ void SymTripleProduct(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const 
     work->noalias() = A * B;
     out->noalias() = (*work) * C;
   }
-  *work = out->transpose();
-  *out += *work;
-  *out *= 0.5;
+  SymmetrizeInPlace(out->data(), static_cast<int>(A.rows()));
 }
 
 // Lower Cholesky factor of the lower triangle of A, n <= kSmallDim; strict upper part zeroed.
@@ -337,7 +336,7 @@ void FormComplementarityRhs(const CompiledProblem& cp, IpmState* s, double sigma
             const double* zi = sc.Zinv.data();
             const double* x = X.data();
             for (int i = 0; i < n * n; ++i) g[i] = sigma_mu * zi[i] - g[i];
-            SymmetrizeSmall(g, n);
+            SymmetrizeInPlace(g, n);
             for (int i = 0; i < n * n; ++i) g[i] -= x[i];
             break;
           }

@@ -34,6 +34,8 @@ nlohmann::json SdpResultJson(const sdp::ConicProblem& problem, const sdp::Soluti
         c.upper_bound_y == solution.y ? "returned_y" : "earlier_iterate";
   }
   j["ray_residual"] = Number(c.ray_residual);
+  // A proof of infeasibility within Settings::y_bound's box (false without a box).
+  j["infeasibility_proven"] = c.infeasibility_proven;
   nlohmann::json ex = nlohmann::json::array(), ez = nlohmann::json::array();
   for (double v : c.block_min_eig_X) ex.push_back(Number(v));
   for (double v : c.block_min_eig_Z) ez.push_back(Number(v));

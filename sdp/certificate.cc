@@ -393,6 +393,24 @@ double RayResidual(const ConicProblem& p, const Solution& sol) {
   return kInf;
 }
 
+bool ProvesPrimalInfeasibleInBox(const ConicProblem& p, const BlockMatrix& X, double y_bound) {
+  if (!(y_bound > 0.0) || !std::isfinite(y_bound) || !CertifiedInCone(p, X)) return false;
+  // For Z(y) in K and X in K: 0 <= <Z(y), X> = y'A(X) - <A0, X> <= y_bound |A(X)|_1 - <A0, X>.
+  // So <A0, X> > y_bound |A(X)|_1 leaves no such y.  Rounding: the inner products by
+  // InnerErrorBound, the product and the difference by a relative 8 eps.
+  const double obj = Inner(p.cones, p.A0, X) - InnerErrorBound(p.cones, p.A0, X);
+  double miss = Forward(p, X).lpNorm<1>();
+  for (int i = 0; i < p.num_vars(); ++i) miss += InnerErrorBound(p.cones, p.A[i], X);
+  const double margin = obj - y_bound * miss * (1.0 + 8.0 * kEps) - 8.0 * kEps * std::abs(obj);
+  return std::isfinite(margin) && margin > 0.0;
+}
+
+bool MayDiscardAsInfeasible(const Solution& sol, const Settings& settings) {
+  if (sol.status != Status::PrimalInfeasible) return false;
+  if (settings.y_bound > 0.0) return sol.cert.infeasibility_proven;
+  return std::isfinite(sol.cert.ray_residual);
+}
+
 bool VerifyCertificate(const ConicProblem& p, const Solution& sol, const Settings& settings,
                        std::string* why) {
   std::string local;

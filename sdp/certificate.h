@@ -32,6 +32,18 @@ Certificate ComputeCertificate(const ConicProblem& problem, const Eigen::VectorX
 /// Other statuses: +inf.
 double RayResidual(const ConicProblem& problem, const Solution& solution);
 
+/// Whether the primal ray X (status PrimalInfeasible) proves that no y with |y|_inf <= y_bound
+/// makes Z(y) = sum y_i A_i - A0 lie in K, with every rounding charged (see
+/// Certificate::infeasibility_proven).  False when y_bound <= 0.
+bool ProvesPrimalInfeasibleInBox(const ConicProblem& problem, const BlockMatrix& X,
+                                 double y_bound);
+
+/// Whether a caller may discard `solution`'s problem as infeasible (status PrimalInfeasible):
+/// with settings.y_bound > 0, only when Certificate::infeasibility_proven (a proof within the
+/// box); without a box, when the ray passes the residual test (RayResidual finite), the same
+/// standard as that case's safe lower bound.
+bool MayDiscardAsInfeasible(const Solution& solution, const Settings& settings);
+
 /// Re-derives the certificate of `solution` and checks that its status is justified:
 /// Solved/AlmostSolved need gap and residuals within the matching tier of `settings` (which
 /// bound Z's distance to its cone), X in its cone up to the eigensolver's round-off

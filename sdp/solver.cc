@@ -429,6 +429,8 @@ Solution Solver::Impl::Run() {
     if (status == Status::PrimalInfeasible) {
       sol.cert.safe_upper_bound = inf;
       sol.cert.upper_bound_y.resize(0);
+      sol.cert.infeasibility_proven =
+          ProvesPrimalInfeasibleInBox(*problem, sol.X, settings.y_bound);
     }
   }
   return sol;

@@ -8,6 +8,7 @@
 #include "problems/absolute_pose/pose_fit.h"
 #include "problems/absolute_pose/pose_space_bound.h"
 #include "bnb/thread_pool.h"
+#include "sdp/certificate.h"
 #include "sdp/solver.h"
 
 namespace certigeo::absolute_pose {
@@ -144,7 +145,7 @@ bnb::Evaluation<PoseModel> PoseModule::Evaluate(const bnb::Node& node) const {
     }
     const sdp::Solution sol = sdp::Solve(relax, settings);
     ++sdp_solves_;
-    if (sol.status == sdp::Status::PrimalInfeasible && std::isfinite(sol.cert.ray_residual)) {
+    if (sdp::MayDiscardAsInfeasible(sol, settings)) {
       ev.status = bnb::BoundStatus::Infeasible;  // no pose makes the fixed inliers inliers
       return ev;
     }

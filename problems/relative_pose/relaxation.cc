@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "problems/common/orbitope_map.h"
+#include "sdp/certificate.h"
 #include "sdp/solver.h"
 
 namespace certigeo::relative_pose {
@@ -86,7 +87,7 @@ RootBound SolveRootRelaxation(const RelativePoseData& data, const RelaxationOpti
     settings.y_bound = std::sqrt(2.0) * (1.0 + 1e-6);
     const sdp::Solution s = sdp::Solve(p, settings);
     ++out.sdp_solves;
-    if (s.status == sdp::Status::PrimalInfeasible) continue;  // the cell holds no E at all
+    if (sdp::MayDiscardAsInfeasible(s, settings)) continue;  // the cell holds no E at all
     if (!sdp::IsOptimal(s.status)) {
       ++out.sdp_failures;
       bound = n;

@@ -6,6 +6,7 @@
 #include "problems/similarity/incumbent_search.h"
 #include "problems/similarity/minimax.h"
 #include "problems/similarity/rotation_search.h"
+#include "sdp/certificate.h"
 #include "sdp/solver.h"
 
 namespace certigeo::similarity {
@@ -159,7 +160,7 @@ bnb::Evaluation<SimilarityModel> SimilarityModule::Evaluate(const bnb::Node& nod
     }
     const sdp::Solution sol = sdp::Solve(relax, settings);
     ++sdp_solves_;
-    if (sol.status == sdp::Status::PrimalInfeasible && std::isfinite(sol.cert.ray_residual)) {
+    if (sdp::MayDiscardAsInfeasible(sol, settings)) {
       // The relaxation contains every similarity making the fixed inliers inliers: none exists.
       ev.status = bnb::BoundStatus::Infeasible;
       return ev;

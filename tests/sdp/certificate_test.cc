@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <random>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -176,6 +177,68 @@ TEST(Certificate, UpperBoundWitnessReproducesItsBound) {
   // Anyone can check the bound from the witness alone.
   const Certificate again = ComputeCertificate(*p, sol.cert.upper_bound_y, sol.X, 0.0);
   EXPECT_EQ(again.safe_upper_bound, sol.cert.safe_upper_bound);
+}
+
+// Z(y) = (y - 1, -y) >= 0 asks for y >= 1 and y <= 0: infeasible.  The ray X = (1, 1) has
+// A(X) = 0 and <A0, X> = 1 > 0, so it proves that no y in any box is feasible.
+ConicProblem EmptyIntervalProblem() {
+  ConicProblem p;
+  p.cones = {{ConeKind::Nonnegative, 2}};
+  p.c = Eigen::VectorXd::Ones(1);
+  p.A.resize(1);
+  p.A[0].Add(0, 0, 0, 1.0);
+  p.A[0].Add(0, 1, 1, -1.0);
+  p.A0.Add(0, 0, 0, 1.0);
+  p.Normalize();
+  return p;
+}
+
+TEST(Certificate, InfeasibilityIsProvenWithinTheBox) {
+  const ConicProblem p = EmptyIntervalProblem();
+  Settings settings;
+  settings.y_bound = 10.0;
+  const Solution sol = Solve(p, settings);
+  ASSERT_EQ(sol.status, Status::PrimalInfeasible) << sol.message;
+  EXPECT_TRUE(sol.cert.infeasibility_proven);
+  EXPECT_TRUE(MayDiscardAsInfeasible(sol, settings));
+  EXPECT_TRUE(ProvesPrimalInfeasibleInBox(p, sol.X, 1e6));
+  // Without a box the ray residual is a tolerance, not a proof.
+  const Solution no_box = Solve(p, Settings());
+  ASSERT_EQ(no_box.status, Status::PrimalInfeasible);
+  EXPECT_FALSE(no_box.cert.infeasibility_proven);
+  EXPECT_TRUE(MayDiscardAsInfeasible(no_box, Settings()));
+}
+
+TEST(Certificate, NoXProvesAFeasibleProblemInfeasible) {
+  // Z(y) = (y - 1, 1e6 - y): feasible for 1 <= y <= 1e6.  Whatever X in K is offered, a box
+  // that holds a feasible y must defeat it, even an X whose A(X) is almost zero.
+  ConicProblem p;
+  p.cones = {{ConeKind::Nonnegative, 2}};
+  p.c = Eigen::VectorXd::Ones(1);
+  p.A.resize(1);
+  p.A[0].Add(0, 0, 0, 1.0);
+  p.A[0].Add(0, 1, 1, -1.0);
+  p.A0.Add(0, 0, 0, 1.0);
+  p.A0.Add(0, 1, 1, -1e6);
+  p.Normalize();
+  auto rng = TestRng();
+  std::uniform_real_distribution<double> u(-8.0, 8.0);
+  for (int trial = 0; trial < 400; ++trial) {
+    // Entries over 16 decades: <A0, X> = x0 - 1e6 x1 of either sign, A(X) = x0 - x1 from
+    // tiny (x0 ~ x1) to dominant; the last trials put x1 one ulp-level step from x0.
+    BlockMatrix X = BlockMatrix::Zeros(p.cones);
+    X.blocks[0](0, 0) = std::pow(10.0, u(rng));
+    X.blocks[0](1, 0) = trial < 300 ? std::pow(10.0, u(rng))
+                                    : X.blocks[0](0, 0) * (1.0 + 1e-15 * (trial - 350));
+    for (double box : {1.0, 2.0, 1e6, 1e9}) {
+      EXPECT_FALSE(ProvesPrimalInfeasibleInBox(p, X, box)) << "trial " << trial << " box " << box;
+    }
+  }
+  // A box that excludes every feasible y may be proven empty: y in [-0.5, 0.5] misses [1, 1e6].
+  BlockMatrix X = BlockMatrix::Zeros(p.cones);
+  X.blocks[0](0, 0) = 1.0;  // <Z(y), X> = y - 1 < 0 for |y| <= 0.5
+  EXPECT_TRUE(ProvesPrimalInfeasibleInBox(p, X, 0.5));
+  EXPECT_FALSE(ProvesPrimalInfeasibleInBox(p, X, 1.0));  // y = 1 is feasible
 }
 
 }  // namespace

@@ -19,6 +19,7 @@ namespace certigeo::sdp {
 namespace {
 
 namespace fs = std::filesystem;
+using certigeo::sdp::testing::IntervalProblem;
 using certigeo::sdp::testing::OneByOneProblem;
 using certigeo::sdp::testing::TestRng;
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -181,20 +182,9 @@ TEST(Certificate, UpperBoundWitnessReproducesItsBound) {
 
 // Z(y) = (y - 1, -y) >= 0 asks for y >= 1 and y <= 0: infeasible.  The ray X = (1, 1) has
 // A(X) = 0 and <A0, X> = 1 > 0, so it proves that no y in any box is feasible.
-ConicProblem EmptyIntervalProblem() {
-  ConicProblem p;
-  p.cones = {{ConeKind::Nonnegative, 2}};
-  p.c = Eigen::VectorXd::Ones(1);
-  p.A.resize(1);
-  p.A[0].Add(0, 0, 0, 1.0);
-  p.A[0].Add(0, 1, 1, -1.0);
-  p.A0.Add(0, 0, 0, 1.0);
-  p.Normalize();
-  return p;
-}
-
 TEST(Certificate, InfeasibilityIsProvenWithinTheBox) {
-  const ConicProblem p = EmptyIntervalProblem();
+  ConicProblem p = IntervalProblem(0.0);
+  p.Normalize();
   Settings settings;
   settings.y_bound = 10.0;
   const Solution sol = Solve(p, settings);
@@ -212,14 +202,7 @@ TEST(Certificate, InfeasibilityIsProvenWithinTheBox) {
 TEST(Certificate, NoXProvesAFeasibleProblemInfeasible) {
   // Z(y) = (y - 1, 1e6 - y): feasible for 1 <= y <= 1e6.  Whatever X in K is offered, a box
   // that holds a feasible y must defeat it, even an X whose A(X) is almost zero.
-  ConicProblem p;
-  p.cones = {{ConeKind::Nonnegative, 2}};
-  p.c = Eigen::VectorXd::Ones(1);
-  p.A.resize(1);
-  p.A[0].Add(0, 0, 0, 1.0);
-  p.A[0].Add(0, 1, 1, -1.0);
-  p.A0.Add(0, 0, 0, 1.0);
-  p.A0.Add(0, 1, 1, -1e6);
+  ConicProblem p = IntervalProblem(1e6);
   p.Normalize();
   auto rng = TestRng();
   std::uniform_real_distribution<double> u(-8.0, 8.0);

@@ -13,6 +13,7 @@
 namespace certigeo::sdp {
 namespace {
 
+using certigeo::sdp::testing::IntervalProblem;
 using certigeo::sdp::testing::OneByOneProblem;
 using certigeo::sdp::testing::TestRng;
 
@@ -136,13 +137,7 @@ TEST(Solver, MixedBlocksStandardForm) {
 
 TEST(Solver, PrimalInfeasibleInSdpaSense) {
   // y >= 1 and -y >= 0: no y satisfies the LMI.
-  ConicProblem p;
-  p.cones = {{ConeKind::Nonnegative, 2}};
-  p.c = Eigen::VectorXd::Ones(1);
-  p.A.resize(1);
-  p.A[0].Add(0, 0, 0, 1.0);
-  p.A[0].Add(0, 1, 1, -1.0);
-  p.A0.Add(0, 0, 0, 1.0);
+  const ConicProblem p = IntervalProblem(0.0);
   const Solution sol = Solve(p);
   EXPECT_EQ(sol.status, Status::PrimalInfeasible) << sol.message;
   EXPECT_LT(sol.cert.ray_residual, 1e-8);

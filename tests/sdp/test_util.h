@@ -29,4 +29,18 @@ inline ConicProblem OneByOneProblem() {
   return p;
 }
 
+// Z(y) = (y - 1, upper - y) in the nonnegative orthant: feasible for 1 <= y <= upper, empty for
+// upper < 1 (upper = 0: the ray X = (1, 1) has A(X) = 0 and <A0, X> = 1).
+inline ConicProblem IntervalProblem(double upper) {
+  ConicProblem p;
+  p.cones = {{ConeKind::Nonnegative, 2}};
+  p.c = Eigen::VectorXd::Ones(1);
+  p.A.resize(1);
+  p.A[0].Add(0, 0, 0, 1.0);
+  p.A[0].Add(0, 1, 1, -1.0);
+  p.A0.Add(0, 0, 0, 1.0);
+  if (upper != 0.0) p.A0.Add(0, 1, 1, -upper);
+  return p;
+}
+
 }  // namespace certigeo::sdp::testing

@@ -100,26 +100,53 @@ ConicProblem RandomFeasibleProblem(std::mt19937_64& rng, int n1, int n2, int nl,
   return p;
 }
 
+// Solves p with certigeo and with the csdp binary (through `file`): optimal, verified, and the
+// same objective to 1e-6.
+void ExpectMatchesCsdp(const ConicProblem& p, const fs::path& file, const std::string& label) {
+  std::string why;
+  ASSERT_TRUE(WriteSdpa(p, file.string(), &why)) << why;
+  double csdp_value = 0.0;
+  ASSERT_TRUE(RunCsdp(file, &csdp_value)) << "csdp failed on " << file;
+  const Settings settings;
+  const Solution sol = Solve(p, settings);
+  ASSERT_TRUE(IsOptimal(sol.status)) << label << ": " << sol.message;
+  EXPECT_TRUE(VerifyCertificate(p, sol, settings, &why)) << label << ": " << why;
+  EXPECT_NEAR(sol.cert.primal_obj, csdp_value, 1e-6 * (1.0 + std::abs(csdp_value))) << label;
+}
+
+fs::path ScratchDir(const char* name) {
+  const fs::path dir = fs::temp_directory_path() / fs::path(name).concat(std::to_string(getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
 TEST(CsdpCrossCheck, RandomStrictlyFeasibleProblems) {
   if (!HaveCsdp()) GTEST_SKIP() << "csdp not installed (apt-get install coinor-csdp)";
   auto rng = TestRng();
-  const fs::path dir = fs::temp_directory_path() / fs::path("certigeo_csdp").concat(std::to_string(getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = ScratchDir("certigeo_csdp");
   for (int trial = 0; trial < 12; ++trial) {
     const int n1 = 2 + trial % 5, n2 = 1 + trial % 3, nl = 1 + trial % 4;
     const int m = 3 + (trial * 7) % 15;
-    const ConicProblem p = RandomFeasibleProblem(rng, n1, n2, nl, m);
-    const fs::path file = (dir / std::to_string(trial)).concat(".dat-s");
-    std::string why;
-    ASSERT_TRUE(WriteSdpa(p, file.string(), &why)) << why;
-    double csdp_value = 0.0;
-    ASSERT_TRUE(RunCsdp(file, &csdp_value)) << "csdp failed on " << file;
-    const Settings settings;
-    const Solution sol = Solve(p, settings);
-    ASSERT_TRUE(IsOptimal(sol.status)) << trial << ": " << sol.message;
-    EXPECT_TRUE(VerifyCertificate(p, sol, settings, &why)) << why;
-    EXPECT_NEAR(sol.cert.primal_obj, csdp_value, 1e-6 * (1.0 + std::abs(csdp_value)))
-        << "trial " << trial << " m=" << m;
+    ExpectMatchesCsdp(RandomFeasibleProblem(rng, n1, n2, nl, m),
+                      (dir / std::to_string(trial)).concat(".dat-s"),
+                      "trial " + std::to_string(trial) + " m=" + std::to_string(m));
+  }
+  fs::remove_all(dir);
+}
+
+// Blocks of order 20-39 take their own step-length path (explicit L^-1 and dgemm, then
+// tridiagonalization and Laguerre; docs/sdp.md): the same check on that range.
+TEST(CsdpCrossCheck, RandomProblemsWithBlocksOfOrder20To39) {
+  if (!HaveCsdp()) GTEST_SKIP() << "csdp not installed (apt-get install coinor-csdp)";
+  auto rng = TestRng();
+  const fs::path dir = ScratchDir("certigeo_csdp_mid");
+  const int orders[] = {20, 23, 31, 39};
+  for (int trial = 0; trial < 4; ++trial) {
+    const int n1 = orders[trial], n2 = 1 + trial % 3, nl = 1 + trial % 4;
+    const int m = 20 + 13 * trial;
+    ExpectMatchesCsdp(RandomFeasibleProblem(rng, n1, n2, nl, m),
+                      (dir / std::to_string(trial)).concat(".dat-s"),
+                      "n1=" + std::to_string(n1) + " m=" + std::to_string(m));
   }
   fs::remove_all(dir);
 }

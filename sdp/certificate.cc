@@ -393,8 +393,13 @@ double RayResidual(const ConicProblem& p, const Solution& sol) {
   return kInf;
 }
 
-bool ProvesPrimalInfeasibleInBox(const ConicProblem& p, const BlockMatrix& X, double y_bound) {
-  if (!(y_bound > 0.0) || !std::isfinite(y_bound) || !CertifiedInCone(p, X)) return false;
+bool ProvesPrimalInfeasibleInBox(const ConicProblem& p, const BlockMatrix& X_ray, double y_bound) {
+  if (!(y_bound > 0.0) || !std::isfinite(y_bound)) return false;
+  // A ray on the boundary of K (rank-deficient) may fail the certified cone test by round-off:
+  // shift it along the cone's identity as the lower bound does; the miss the shift adds to
+  // A(X) is charged below like the rest.
+  BlockMatrix X = X_ray;
+  if (!ShiftIntoCone(p, &X, kInf)) return false;
   // For Z(y) in K and X in K: 0 <= <Z(y), X> = y'A(X) - <A0, X> <= y_bound |A(X)|_1 - <A0, X>.
   // So <A0, X> > y_bound |A(X)|_1 leaves no such y.  Rounding: the inner products by
   // InnerErrorBound, the product and the difference by a relative 8 eps.

@@ -58,7 +58,8 @@ struct Certificate {
   /// For infeasibility statuses: the residual of the normalized ray (0 otherwise).
   double ray_residual = 0.0;
   /// PrimalInfeasible with Settings::y_bound = Y > 0: true when the ray X proves, despite
-  /// rounding, that no y with |y|_inf <= Y has Z(y) in K (X is certified in K and
+  /// rounding, that no y with |y|_inf <= Y has Z(y) in K (X, shifted into K along the cone's
+  /// identity where the eigensolver cannot prove it inside, is certified in K and
   /// <A0, X> > Y |A(X)|_1 with every rounding charged; then 0 <= <Z(y), X> = y'A(X) - <A0, X> < 0
   /// for any such y).  A caller whose feasible set lies in that box (the problem modules) may
   /// then discard the problem as infeasible; the ray residual alone is a tolerance, not a proof.

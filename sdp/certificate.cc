@@ -204,11 +204,11 @@ bool ShiftIntoCone(const ConicProblem& p, BlockMatrix* X, double max_shift_rel) 
 }
 
 // sum over the rows of the rounding bound of the computed (A(X) - c)_i: what rounding can hide
-// in the computed ||A(X) - c||_1.
-double ForwardErrorBound(const ConicProblem& p, const BlockMatrix& X) {
+// in the computed ||A(X) - c||_1 (with_c = false: in ||A(X)||_1, for a ray).
+double ForwardErrorBound(const ConicProblem& p, const BlockMatrix& X, bool with_c = true) {
   double worst = 0.0;
   for (int i = 0; i < p.num_vars(); ++i) {
-    const double e = InnerErrorBound(p.cones, p.A[i], X) + kEps * std::abs(p.c[i]);
+    const double e = InnerErrorBound(p.cones, p.A[i], X) + (with_c ? kEps * std::abs(p.c[i]) : 0.0);
     worst += e;  // l1 norm of the per-row bounds
   }
   return worst;
@@ -404,8 +404,7 @@ bool ProvesPrimalInfeasibleInBox(const ConicProblem& p, const BlockMatrix& X_ray
   // So <A0, X> > y_bound |A(X)|_1 leaves no such y.  Rounding: the inner products by
   // InnerErrorBound, the product and the difference by a relative 8 eps.
   const double obj = Inner(p.cones, p.A0, X) - InnerErrorBound(p.cones, p.A0, X);
-  double miss = Forward(p, X).lpNorm<1>();
-  for (int i = 0; i < p.num_vars(); ++i) miss += InnerErrorBound(p.cones, p.A[i], X);
+  const double miss = Forward(p, X).lpNorm<1>() + ForwardErrorBound(p, X, /*with_c=*/false);
   const double margin = obj - y_bound * miss * (1.0 + 8.0 * kEps) - 8.0 * kEps * std::abs(obj);
   return std::isfinite(margin) && margin > 0.0;
 }

@@ -23,6 +23,14 @@ constexpr int kLdRefineMaxVars = 400;
 constexpr double kLdTrigger = 1e-3;
 }  // namespace
 
+namespace {
+
+// PSD orders whose step-length congruences use an explicit L^-1 (FormCongruence); smaller
+// blocks use triangular solves, larger ones LAPACK's dsygst.
+constexpr bool UsesExplicitInverse(int n) { return n >= kBlasMinDim && n < kEigMinDim; }
+
+}  // namespace
+
 void IpmState::Allocate(const CompiledProblem& cp) {
   const int m = cp.m;
   std::vector<Cone> cones;
@@ -45,7 +53,7 @@ void IpmState::Allocate(const CompiledProblem& cp) {
     switch (block.cone.kind) {
       case ConeKind::PSD:
         sc.LX = sc.LZ = sc.Zinv = Eigen::MatrixXd::Zero(n, n);
-        if (n >= kBlasMinDim && n < kEigMinDim) sc.LXinv = sc.LZinv = sc.LX;
+        if (UsesExplicitInverse(n)) sc.LXinv = sc.LZinv = sc.LX;
         sc.lxinv_valid = sc.lzinv_valid = false;
         sc.work1 = sc.work2 = sc.work3 = Eigen::MatrixXd::Zero(n, n);
         if (n >= kEigMinDim) {
@@ -258,7 +266,7 @@ bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s) {
         } else {
           sc.Zinv.setIdentity();
           sc.LZ.triangularView<Eigen::Lower>().solveInPlace(sc.Zinv);
-          if (block.cone.dim >= kBlasMinDim) {
+          if (UsesExplicitInverse(block.cone.dim)) {
             sc.LZinv = sc.Zinv;  // L^-1, kept for the step lengths
             sc.lzinv_valid = true;
           }
@@ -729,14 +737,13 @@ void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, Bl
 
 namespace {
 
-// S = L^-1 D L^-T (lower triangle used).  From order kBlasMinDim: two dgemm products with an
-// explicit L^-1 (formed once per factor and iterate, shared by the predictor's and the
+// S = L^-1 D L^-T (lower triangle used).  For UsesExplicitInverse orders: two dgemm products
+// with an explicit L^-1 (formed once per factor and iterate, shared by the predictor's and the
 // corrector's step) instead of two triangular solves with n right-hand sides, which at these
 // orders cost 4x the products (rand22: 3.3 against 0.8 us per congruence).
 void FormCongruence(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D, Eigen::MatrixXd* Linv,
                     bool* linv_valid, Eigen::MatrixXd* tmp, Eigen::MatrixXd* S) {
-  const Eigen::Index n = L.rows();
-  if (n < kBlasMinDim || n >= kEigMinDim) {
+  if (!UsesExplicitInverse(static_cast<int>(L.rows()))) {
     FormCongruenceSmall(L, D, S);
     return;
   }

@@ -191,6 +191,27 @@ sdp::ConicProblem MakeRandomStandardSdp(int n, int m, int nnz_per, std::uint64_t
   return p;
 }
 
+sdp::ConicProblem MakeDenseStandardSdp(int n, int m, std::uint64_t seed) {
+  Rng rng(seed);
+  sdp::ConicProblem p;
+  p.cones.push_back({sdp::ConeKind::PSD, n});
+  p.A.resize(static_cast<std::size_t>(m));
+  p.c = Eigen::VectorXd::Zero(m);
+  for (int i = 0; i < n; ++i) p.A[0].Add(0, i, i, 1.0);
+  for (int k = 1; k < m; ++k) {
+    for (int i = 0; i < n; ++i)
+      for (int j = i; j < n; ++j) p.A[static_cast<std::size_t>(k)].Add(0, i, j, rng.Normal());
+  }
+  for (int i = 0; i < n; ++i)
+    for (int j = i; j < n; ++j) p.A0.Add(0, i, j, rng.Normal());
+  p.Normalize();
+  for (int k = 0; k < m; ++k)
+    for (const auto& part : p.A[static_cast<std::size_t>(k)].parts)
+      for (const auto& e : part.entries)
+        if (e.row == e.col) p.c(k) += e.value;
+  return p;
+}
+
 sdp::ConicProblem MakeTrivialSdp() {
   sdp::ConicProblem p;
   p.cones.push_back({sdp::ConeKind::PSD, 1});

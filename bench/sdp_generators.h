@@ -41,6 +41,11 @@ sdp::ConicProblem MakeOrbitopeFit(int num_residuals, bool as_lmi, std::uint64_t 
 /// Requires 1 <= m <= n (n + 1) / 2 and nnz_per >= 1.
 sdp::ConicProblem MakeRandomStandardSdp(int n, int m, int nnz_per, std::uint64_t seed);
 
+/// (b-dense) The same shape with dense coefficients: A_1 = I, A_2.. A_m dense random symmetric
+/// (every upper-triangle entry standard normal), c_k = <A_k, I>, A0 dense random symmetric.
+/// Both (P) and (D) are strictly feasible (X0 = I; y with a large first entry).
+sdp::ConicProblem MakeDenseStandardSdp(int n, int m, std::uint64_t seed);
+
 /// (d) The trivial SDP  min y s.t. y - 1 >= 0  (one 1x1 PSD block); optimum 1.
 sdp::ConicProblem MakeTrivialSdp();
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -251,11 +252,18 @@ bool CertifiedUpperBound(const ConicProblem& p, const Eigen::VectorXd& y, double
 bool RepairEqualities(const ConicProblem& p, const BlockMatrix& X, const Eigen::VectorXd& r,
                       BlockMatrix* repaired) {
   const int m = p.num_vars();
-  const Eigen::SparseMatrix<double> S = internal::SvecConstraintRows(p);
-  Eigen::SparseMatrix<double> gram = S * S.transpose();
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(gram);
-  if (ldlt.info() != Eigen::Success) return false;
-  const Eigen::VectorXd w = ldlt.solve(-r);
+  Eigen::VectorXd w;
+  if (internal::GramIsDense(p)) {
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(internal::DenseGram(p));
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
+    w = ldlt.solve(-r);
+  } else {
+    const Eigen::SparseMatrix<double> S = internal::SvecConstraintRows(p);
+    Eigen::SparseMatrix<double> gram = S * S.transpose();
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(gram);
+    if (ldlt.info() != Eigen::Success) return false;
+    w = ldlt.solve(-r);
+  }
   if (!w.allFinite()) return false;
   *repaired = X;
   for (int i = 0; i < m; ++i) AddTo(p.cones, p.A[i], w[i], repaired);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sdp/dense_la.h"
+
 namespace certigeo::sdp::internal {
 
 namespace {
@@ -13,35 +15,70 @@ double FroNorm(const std::vector<Entry>& upper, bool psd) {
   return std::sqrt(s);
 }
 
-void Expand(BlockCoef* coef) {
+// `full` (both triangles), the distinct columns and each entry's slot among them.  Linear in
+// nnz + n: a dense coefficient of a block of order 22 has ~500 entries, and sorting and
+// searching them was most of Setup() on such problems.
+void Expand(BlockCoef* coef, int n, std::vector<int>* slot_of_col) {
   coef->full.clear();
+  coef->full.reserve(2 * coef->upper.size());
   for (const auto& e : coef->upper) {
     coef->full.push_back(e);
     if (e.row != e.col) coef->full.push_back({e.col, e.row, e.value});
   }
-  std::vector<int> cols;
-  for (const auto& e : coef->full) cols.push_back(e.col);
-  std::sort(cols.begin(), cols.end());
-  cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
-  coef->cols = std::move(cols);
-  coef->col_slot.clear();
-  for (const auto& e : coef->full) {
-    const auto it = std::lower_bound(coef->cols.begin(), coef->cols.end(), e.col);
-    coef->col_slot.push_back(static_cast<int>(it - coef->cols.begin()));
+  std::vector<int>& slot = *slot_of_col;
+  slot.assign(static_cast<size_t>(n), -1);
+  for (const auto& e : coef->full) slot[static_cast<size_t>(e.col)] = 0;
+  coef->cols.clear();
+  for (int c = 0; c < n; ++c) {
+    if (slot[static_cast<size_t>(c)] < 0) continue;
+    slot[static_cast<size_t>(c)] = static_cast<int>(coef->cols.size());
+    coef->cols.push_back(c);
   }
+  coef->col_slot.clear();
+  coef->col_slot.reserve(coef->full.size());
+  for (const auto& e : coef->full) coef->col_slot.push_back(slot[static_cast<size_t>(e.col)]);
 }
 
+// The factored Schur path (AddPsdSchurFactored) pays for dense products, so it is only taken
+// from this order on; below it the blocks keep the per-entry formulas, whose round-off the
+// ill-posed SDPLIB hinf solves (blocks of order <= 18) were tuned on.
+constexpr int kFactoredSchurMinDim = 20;
+// dgemm / dsyrk flops against the per-entry loops' scattered ones: how much cheaper a flop of
+// the factored path is (measured on random SDPs with a 22x22 block and 43 constraints of
+// 3..450 entries each, docs/benchmarks.md).
+constexpr double kBlas3Advantage = 6.0;
+// No more than this many doubles for the stacked coefficients of one block (32 MB).
+constexpr double kMaxStackedCoefs = 4.0 * 1024 * 1024;
+
 // Chooses, per PSD block, which variables get the dense Schur path.  The entrywise formula costs
-// nnz_i * nnz_j per pair; the dense one costs ~2 n^2 |cols_j| once plus nnz_i per pair.
+// nnz_i * nnz_j per pair; the dense one costs ~2 n^2 |cols_j| once plus nnz_i per pair.  Then
+// whether the whole block takes the factored path instead: 2 n^3 per coef for each of its two
+// products and n^2 per pair for the rank-k update.
 void ChooseSchurPaths(CompiledBlock* block) {
   const double n = block->cone.dim;
   double total_nnz = 0.0;
   for (const auto& coef : block->coefs) total_nnz += static_cast<double>(coef.full.size());
+  double per_entry = 0.0;
   for (auto& coef : block->coefs) {
     const double nnz = static_cast<double>(coef.full.size());
     const double entrywise = nnz * total_nnz;
     const double dense = 2.0 * n * n * static_cast<double>(coef.cols.size()) + total_nnz;
     coef.dense_schur = dense < entrywise;
+    per_entry += std::min(dense, entrywise);
+  }
+  const double nc = static_cast<double>(block->coefs.size());
+  const double factored = 4.0 * n * n * n * nc + n * n * nc * nc;
+  block->factored_schur = block->cone.dim >= kFactoredSchurMinDim && nc > 0 &&
+                          n * n * nc <= kMaxStackedCoefs && factored < kBlas3Advantage * per_entry;
+  if (!block->factored_schur) return;
+  const int ni = block->cone.dim;
+  block->stacked_coefs = Eigen::MatrixXd::Zero(ni, ni * static_cast<Eigen::Index>(nc));
+  block->coef_vars_leading = true;
+  for (size_t q = 0; q < block->coefs.size(); ++q) {
+    const BlockCoef& coef = block->coefs[q];
+    block->coef_vars_leading = block->coef_vars_leading && coef.var == static_cast<int>(q);
+    double* a = block->stacked_coefs.data() + static_cast<Eigen::Index>(q) * ni * ni;
+    for (const auto& e : coef.full) a[e.row + e.col * ni] += e.value;
   }
 }
 
@@ -77,6 +114,7 @@ CompiledProblem Compile(const ConicProblem& problem) {
     for (const auto& part : a.parts) ++coef_count[part.block];
   }
   for (size_t k = 0; k < cp.blocks.size(); ++k) cp.blocks[k].coefs.reserve(coef_count[k]);
+  std::vector<int> slot_of_col;
   for (int i = 0; i < cp.m; ++i) {
     for (const auto& part : problem.A[i].parts) {
       auto& block = cp.blocks[part.block];
@@ -84,7 +122,7 @@ CompiledProblem Compile(const ConicProblem& problem) {
       coef.var = i;
       coef.upper = part.entries;
       coef.norm_fro = FroNorm(part.entries, block.cone.kind == ConeKind::PSD);
-      if (block.cone.kind == ConeKind::PSD) Expand(&coef);
+      if (block.cone.kind == ConeKind::PSD) Expand(&coef, block.cone.dim, &slot_of_col);
       block.coefs.push_back(std::move(coef));
     }
   }
@@ -135,8 +173,18 @@ void ApplyAdjoint(const CompiledProblem& cp, const Eigen::VectorXd& y, BlockMatr
   for (size_t k = 0; k < cp.blocks.size(); ++k) {
     const auto& block = cp.blocks[k];
     Eigen::MatrixXd& B = out->blocks[k];
-    B.setZero();
     double* bd = B.data();
+    if (block.factored_schur && block.coef_vars_leading) {
+      // Dense coefficients: vec(B) = [vec A_1 .. vec A_nc] y, one dgemv over the stacked copy.
+      const int nn = static_cast<int>(B.size());
+      Gemv(false, nn, static_cast<int>(block.coefs.size()), 1.0, block.stacked_coefs.data(), nn,
+           yd, 0.0, bd);
+      if (subtract_a0) {
+        for (const auto& e : block.flat_a0) bd[e.offset] -= e.value;
+      }
+      continue;
+    }
+    B.setZero();
     if (subtract_a0) {
       for (const auto& e : block.flat_a0) bd[e.offset] -= e.value;
     }
@@ -148,8 +196,15 @@ void ApplyForward(const CompiledProblem& cp, const BlockMatrix& D, Eigen::Vector
   out->setZero(cp.m);
   double* od = out->data();
   for (size_t k = 0; k < cp.blocks.size(); ++k) {
+    const auto& block = cp.blocks[k];
     const double* bd = D.blocks[k].data();
-    for (const auto& e : cp.blocks[k].flat) od[e.var] += e.value * bd[e.offset];
+    if (block.factored_schur && block.coef_vars_leading) {
+      const int nn = static_cast<int>(D.blocks[k].size());
+      Gemv(true, nn, static_cast<int>(block.coefs.size()), 1.0, block.stacked_coefs.data(), nn,
+           bd, 1.0, od);
+      continue;
+    }
+    for (const auto& e : block.flat) od[e.var] += e.value * bd[e.offset];
   }
 }
 

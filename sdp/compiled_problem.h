@@ -45,6 +45,14 @@ struct CompiledBlock {
   /// Second-order cones: B'JB for B = dense_coefs, J = diag(1, -1, ..., -1).  Constant, so the
   /// Schur term B'W^-2 B = (2 g g' - B'JB) / eta^2 (g = B'u) costs O(nc^2) per iteration.
   Eigen::MatrixXd soc_bjb;
+  /// PSD blocks with dense enough coefficients: the Schur term is formed as M_pq = <B_p, B_q>
+  /// from the scaled coefficients B_q = L_Z^-1 A_q L_X (AddPsdSchurFactored): dense products
+  /// and one rank-k update instead of the per-entry formulas of AddPsdSchur.
+  bool factored_schur = false;
+  /// factored_schur: [A_1 ... A_nc] (n x n nc), both triangles of every coef.
+  Eigen::MatrixXd stacked_coefs;
+  /// factored_schur: coefs[q].var == q for every q, so the update goes straight into M.
+  bool coef_vars_leading = false;
   /// Vector cones: for each pair p <= q of coefs (q outer, p inner), the offset of the Schur
   /// entry M(min(var_p, var_q), max(..)) in the column-major m x m matrix.
   std::vector<long> schur_offset;

@@ -15,6 +15,11 @@ char* openblas_get_corename(void) __attribute__((weak));
 void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
             const double* alpha, const double* a, const int* lda, const double* b, const int* ldb,
             const double* beta, double* c, const int* ldc);
+void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, const double* a,
+            const int* lda, const double* x, const int* incx, const double* beta, double* y,
+            const int* incy);
+void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha,
+            const double* a, const int* lda, const double* beta, double* c, const int* ldc);
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info);
 void dtrtri_(const char* uplo, const char* diag, const int* n, double* a, const int* lda,
              int* info);
@@ -57,6 +62,29 @@ void Gemm(bool trans_a, bool trans_b, double alpha, const Eigen::MatrixXd& A,
   const int ldb = std::max<int>(1, static_cast<int>(B.rows()));
   const int ldc = std::max(1, m);
   dgemm_(&ta, &tb, &m, &n, &k, &alpha, A.data(), &lda, B.data(), &ldb, &beta, C->data(), &ldc);
+}
+
+void Gemm(bool trans_a, bool trans_b, int m, int n, int k, double alpha, const double* A, int lda,
+          const double* B, int ldb, double beta, double* C, int ldc) {
+  if (m == 0 || n == 0) return;
+  const char ta = trans_a ? 'T' : 'N';
+  const char tb = trans_b ? 'T' : 'N';
+  dgemm_(&ta, &tb, &m, &n, &k, &alpha, A, &lda, B, &ldb, &beta, C, &ldc);
+}
+
+void Gemv(bool trans_a, int m, int n, double alpha, const double* A, int lda, const double* x,
+          double beta, double* y) {
+  if (m == 0 || n == 0) return;
+  const char ta = trans_a ? 'T' : 'N';
+  const int inc = 1;
+  dgemv_(&ta, &m, &n, &alpha, A, &lda, x, &inc, &beta, y, &inc);
+}
+
+void SyrkUpperTrans(int n, int k, double alpha, const double* A, int lda, double beta, double* C,
+                    int ldc) {
+  if (n == 0) return;
+  const char uplo = 'U', trans = 'T';
+  dsyrk_(&uplo, &trans, &n, &k, &alpha, A, &lda, &beta, C, &ldc);
 }
 
 bool CholeskyLowerLapack(const Eigen::MatrixXd& A, Eigen::MatrixXd* L) {

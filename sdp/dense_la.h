@@ -29,6 +29,19 @@ void ConfigureBlasThreads();
 void Gemm(bool trans_a, bool trans_b, double alpha, const Eigen::MatrixXd& A,
           const Eigen::MatrixXd& B, double beta, Eigen::MatrixXd* C);
 
+/// The same on raw column-major arrays: C (m x n, leading dimension ldc) = alpha op(A) op(B) +
+/// beta C, for products of sub-blocks of larger matrices.
+void Gemm(bool trans_a, bool trans_b, int m, int n, int k, double alpha, const double* A, int lda,
+          const double* B, int ldb, double beta, double* C, int ldc);
+
+/// y = alpha op(A) x + beta y for A m x n with leading dimension lda (dgemv).
+void Gemv(bool trans_a, int m, int n, double alpha, const double* A, int lda, const double* x,
+          double beta, double* y);
+
+/// Upper triangle of C (n x n, leading dimension ldc) = alpha A' A + beta C for A k x n (dsyrk).
+void SyrkUpperTrans(int n, int k, double alpha, const double* A, int lda, double beta, double* C,
+                    int ldc);
+
 /// Lower Cholesky factor of the symmetric A into *L (dpotrf); the strict upper part of *L is
 /// zeroed.  False if A is not numerically positive definite.
 bool CholeskyLowerLapack(const Eigen::MatrixXd& A, Eigen::MatrixXd* L);

@@ -28,6 +28,7 @@ struct BlockScaling {
   EigWorkspace eigws;                                   // step lengths, large blocks (LAPACK)
   double step_lo_x = 0.0, step_lo_z = 0.0;  // MaxSteps: lower bounds of the block's steps
   Eigen::MatrixXd sub, tmp;                 // Schur scratch for vector cones
+  Eigen::MatrixXd schur_u, schur_b, schur_s;  // PSD, factored_schur: AddPsdSchurFactored scratch
   Eigen::VectorXd v1, v2, v3;               // SOC scratch
 };
 

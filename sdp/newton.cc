@@ -54,6 +54,12 @@ void IpmState::Allocate(const CompiledProblem& cp) {
       case ConeKind::PSD:
         sc.LX = sc.LZ = sc.Zinv = Eigen::MatrixXd::Zero(n, n);
         if (UsesExplicitInverse(n)) sc.LXinv = sc.LZinv = sc.LX;
+        if (block.factored_schur) {
+          sc.LZinv = sc.LX;
+          sc.schur_u = Eigen::MatrixXd::Zero(n, n * nc);
+          sc.schur_b = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n) * n, nc);
+          if (!block.coef_vars_leading) sc.schur_s = Eigen::MatrixXd::Zero(nc, nc);
+        }
         sc.lxinv_valid = sc.lzinv_valid = false;
         sc.work1 = sc.work2 = sc.work3 = Eigen::MatrixXd::Zero(n, n);
         if (n >= kEigMinDim) {
@@ -274,7 +280,16 @@ bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s) {
           }
           sc.LZ.triangularView<Eigen::Lower>().transpose().solveInPlace(sc.Zinv);
         }
-        AddPsdSchur(block, X, sc.Zinv, &s->M, &sc.work1, &sc.work2);
+        if (block.factored_schur) {
+          if (!sc.lzinv_valid) {
+            if (!InvertLowerTriangular(sc.LZ, &sc.LZinv)) return false;
+            sc.lzinv_valid = true;
+          }
+          AddPsdSchurFactored(block, sc.LX, sc.LZinv, &s->M, &sc.schur_u, &sc.schur_b,
+                              &sc.schur_s);
+        } else {
+          AddPsdSchur(block, X, sc.Zinv, &s->M, &sc.work1, &sc.work2);
+        }
         break;
       }
       case ConeKind::Nonnegative:

@@ -14,8 +14,13 @@ bool FindIndependentConstraints(const ConicProblem& problem, std::vector<int>* k
   const int m = problem.num_vars();
   const long dim = SvecDimension(problem.cones);
   if (m == 0 || (m > kPresolveMaxVars && m <= dim) || m > kPresolveMaxDependentVars) return false;
-  const Eigen::SparseMatrix<double> S = SvecConstraintRows(problem);
-  Eigen::MatrixXd G = Eigen::MatrixXd(S * S.transpose());
+  Eigen::MatrixXd G;
+  if (GramIsDense(problem)) {
+    G = DenseGram(problem);
+  } else {
+    const Eigen::SparseMatrix<double> S = SvecConstraintRows(problem);
+    G = Eigen::MatrixXd(S * S.transpose());
+  }
   // Pivoted Cholesky, G(piv, piv) = L L': stop when the largest remaining pivot is negligible.
   std::vector<int> piv(m);
   for (int i = 0; i < m; ++i) piv[i] = i;

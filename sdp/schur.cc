@@ -214,6 +214,28 @@ void AddPsdSchur(const CompiledBlock& block, const Eigen::MatrixXd& X, const Eig
   }
 }
 
+void AddPsdSchurFactored(const CompiledBlock& block, const Eigen::MatrixXd& LX,
+                         const Eigen::MatrixXd& R, Eigen::MatrixXd* M, Eigen::MatrixXd* u,
+                         Eigen::MatrixXd* b, Eigen::MatrixXd* s) {
+  const int n = static_cast<int>(LX.rows());
+  const int nc = static_cast<int>(block.coefs.size());
+  const int nn = n * n;
+  Gemm(false, false, 1.0, R, block.stacked_coefs, 0.0, u);  // [R A_1 .. R A_nc]
+  for (int q = 0; q < nc; ++q) {
+    Gemm(false, false, n, n, n, 1.0, u->data() + static_cast<Eigen::Index>(q) * nn, n, LX.data(),
+         n, 0.0, b->data() + static_cast<Eigen::Index>(q) * nn, n);
+  }
+  const int ldm = static_cast<int>(M->rows());
+  if (block.coef_vars_leading) {
+    SyrkUpperTrans(nc, nn, 1.0, b->data(), nn, 1.0, M->data(), ldm);
+    return;
+  }
+  SyrkUpperTrans(nc, nn, 1.0, b->data(), nn, 0.0, s->data(), nc);
+  for (int q = 0; q < nc; ++q) {
+    for (int p = 0; p <= q; ++p) AddUpper(M, block.coefs[p].var, block.coefs[q].var, (*s)(p, q));
+  }
+}
+
 namespace {
 
 // M(offset[t]) += scale * sub(p, q) over the pairs p <= q, in the order of schur_offset.

@@ -15,6 +15,16 @@ namespace certigeo::sdp::internal {
 void AddPsdSchur(const CompiledBlock& block, const Eigen::MatrixXd& X, const Eigen::MatrixXd& Zinv,
                  Eigen::MatrixXd* M, Eigen::MatrixXd* work, Eigen::MatrixXd* work2);
 
+/// The same term for a block with factored_schur, from the factors X = LX LX' and
+/// Z^-1 = R' R (R = LZ^-1): M_pq += <B_p, B_q> with B_q = R A_q LX, since
+/// <A_p, X A_q Z^-1> = tr(LX' A_p R' R A_q LX).  One dgemm for R [A_1 .. A_nc], one per coef
+/// for the right factor and one dsyrk: at dense coefficients these run at BLAS-3 speed where the
+/// per-entry loops gather every operand.  `u` is n x (n nc), `b` n^2 x nc and `s` nc x nc
+/// scratch (`s` unused when block.coef_vars_leading).
+void AddPsdSchurFactored(const CompiledBlock& block, const Eigen::MatrixXd& LX,
+                         const Eigen::MatrixXd& R, Eigen::MatrixXd* M, Eigen::MatrixXd* u,
+                         Eigen::MatrixXd* b, Eigen::MatrixXd* s);
+
 /// Adds B'W^-2 B for a second-order cone block, B = block.dense_coefs, with the NT scaling
 /// given by W^-2 = (2 u u' - J) * inv_eta2.  `g` is scratch of length coefs.size().
 void AddSocSchur(const CompiledBlock& block, const Eigen::VectorXd& u, double inv_eta2,

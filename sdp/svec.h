@@ -3,6 +3,7 @@
 
 #include <vector>
 
+#include <Eigen/Core>
 #include <Eigen/SparseCore>
 
 #include "sdp/problem.h"
@@ -16,5 +17,15 @@ long SvecDimension(const std::vector<Cone>& cones);
 /// column, off-diagonal entries scaled by sqrt 2; vector cones: their entries), so that
 /// S S' is the Gram matrix of the trace inner products <A_i, A_j>.
 Eigen::SparseMatrix<double> SvecConstraintRows(const ConicProblem& p);
+
+/// True when S S' (S = SvecConstraintRows(p)) is better formed densely: S has at least a tenth
+/// of its entries nonzero and fits in 32 MB as a dense matrix.  Eigen's sparse product then
+/// costs ~10x a dense rank-k update (3 ms against 0.1 ms for 43 dense constraints on a 22 x 22
+/// block), and building the sparse S from triplets costs as much again.
+bool GramIsDense(const ConicProblem& p);
+
+/// S S' as a dense symmetric matrix (both triangles), S' formed densely straight from the
+/// problem's entries, then one dsyrk.
+Eigen::MatrixXd DenseGram(const ConicProblem& p);
 
 }  // namespace certigeo::sdp::internal

@@ -51,7 +51,7 @@ struct BenchArgs {
 
 struct BenchProblem {
   std::string name;
-  std::string group;   // "sdplib", "a", "a-lmi", "b", "c", "d"
+  std::string group;   // "sdplib", "a", "a-lmi", "b", "b-dense", "c", "d"
   sdp::ConicProblem problem;
   std::optional<double> published;
 };
@@ -147,6 +147,9 @@ std::vector<BenchProblem> ProjectProblems() {
   for (int n : {40, 50, 200})
     v.push_back({"orblmi" + std::to_string(n), "a-lmi", bench::MakeOrbitopeFit(n, true, 1000u + static_cast<unsigned>(n)), {}});
   v.push_back({"rand22", "b", bench::MakeRandomStandardSdp(22, 43, 3, 22), {}});
+  // (b) with dense coefficient matrices: the issue is silent on their density, and its CSDP
+  // time for (b), 48 ms, is what CSDP takes on dense ones (5 ms on rand22's 3 entries).
+  v.push_back({"rand22d", "b-dense", bench::MakeDenseStandardSdp(22, 43, 122), {}});
   v.push_back({"rand88", "c", bench::MakeRandomStandardSdp(88, 3000, 3, 88), {}});
   v.push_back({"trivial1x1", "d", bench::MakeTrivialSdp(), 1.0});
   return v;
@@ -289,7 +292,7 @@ struct GroupSummary {
 
 std::vector<GroupSummary> Summarize(const std::vector<Row>& rows) {
   const std::vector<std::pair<std::string, double>> groups = {
-      {"sdplib", 1.0}, {"a", 0.1}, {"a-lmi", 0.1}, {"b", 0.1}, {"c", 1.0}, {"d", std::nan("")}};
+      {"sdplib", 1.0}, {"a", 0.1}, {"a-lmi", 0.1}, {"b", 0.1}, {"b-dense", 0.1}, {"c", 1.0}, {"d", std::nan("")}};
   std::vector<GroupSummary> out;
   for (const auto& [g, target] : groups) {
     std::vector<double> ratios, ratios_ok;
@@ -470,7 +473,7 @@ int Run(const BenchArgs& args) {
 
   for (const auto& item : sel) {  // warn about names that selected nothing
     static const std::set<std::string> kGroups = {"all", "project", "sdplib", "a", "a-lmi",
-                                                  "b", "c", "d"};
+                                                  "b", "b-dense", "c", "d"};
     const bool hit = kGroups.count(item) > 0 ||
                      std::any_of(problems.begin(), problems.end(),
                                  [&](const BenchProblem& bp) { return bp.name == item; });
@@ -520,7 +523,7 @@ void RegisterBenchSdpCommand(CLI::App* bench, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--sdplib", args->sdplib, "SDPLIB directory (default <repo>/../shared/data/sdplib)");
   cmd->add_option("--problems", args->problems,
-                  "comma-separated problem names or groups (sdplib, project, a, a-lmi, b, c, d, all)");
+                  "comma-separated problem names or groups (sdplib, project, a, a-lmi, b, b-dense, c, d, all)");
   cmd->add_option("--out", args->out, "also write the Markdown report to this file");
   cmd->add_flag("--json", args->json, "print JSON instead of Markdown");
   cmd->add_option("--trivial-solves", args->trivial_solves,

@@ -46,7 +46,9 @@ bool RunCsdp(const fs::path& file, double* value) {
 }
 
 // Random problem with blocks {PSD n1, PSD n2, LP nl} and m constraints: y0 and X0 interior.
-ConicProblem RandomFeasibleProblem(std::mt19937_64& rng, int n1, int n2, int nl, int m) {
+// `density`: the share of each PSD coefficient's upper-triangle entries that are nonzero.
+ConicProblem RandomFeasibleProblem(std::mt19937_64& rng, int n1, int n2, int nl, int m,
+                                   double density = 0.3) {
   std::normal_distribution<double> g;
   std::uniform_real_distribution<double> u(0.0, 1.0);
   ConicProblem p;
@@ -57,7 +59,7 @@ ConicProblem RandomFeasibleProblem(std::mt19937_64& rng, int n1, int n2, int nl,
       const int n = b == 0 ? n1 : n2;
       for (int r = 0; r < n; ++r) {
         for (int c = r; c < n; ++c) {
-          if (u(rng) < 0.3) p.A[i].Add(b, r, c, g(rng));
+          if (u(rng) < density) p.A[i].Add(b, r, c, g(rng));
         }
       }
     }
@@ -147,6 +149,23 @@ TEST(CsdpCrossCheck, RandomProblemsWithBlocksOfOrder20To39) {
     ExpectMatchesCsdp(RandomFeasibleProblem(rng, n1, n2, nl, m),
                       (dir / std::to_string(trial)).concat(".dat-s"),
                       "n1=" + std::to_string(n1) + " m=" + std::to_string(m));
+  }
+  fs::remove_all(dir);
+}
+
+// Dense coefficients on blocks of order >= 20 take the factored Schur path and the dense
+// forward / adjoint maps (docs/sdp.md); order 44 also takes the LAPACK factors.
+TEST(CsdpCrossCheck, RandomProblemsWithDenseCoefficients) {
+  if (!HaveCsdp()) GTEST_SKIP() << "csdp not installed (apt-get install coinor-csdp)";
+  auto rng = TestRng();
+  const fs::path dir = ScratchDir("certigeo_csdp_dense");
+  const int orders[] = {20, 26, 44};
+  for (int trial = 0; trial < 3; ++trial) {
+    const int n1 = orders[trial], n2 = 2 + trial, nl = 1 + trial;
+    const int m = 15 + 10 * trial;
+    ExpectMatchesCsdp(RandomFeasibleProblem(rng, n1, n2, nl, m, 1.0),
+                      (dir / std::to_string(trial)).concat(".dat-s"),
+                      "dense n1=" + std::to_string(n1) + " m=" + std::to_string(m));
   }
   fs::remove_all(dir);
 }

@@ -43,33 +43,40 @@ void Expand(BlockCoef* coef, int n, std::vector<int>* slot_of_col) {
 // from this order on; below it the blocks keep the per-entry formulas, whose round-off the
 // ill-posed SDPLIB hinf solves (blocks of order <= 18) were tuned on.
 constexpr int kFactoredSchurMinDim = 20;
-// dgemm / dsyrk flops against the per-entry loops' scattered ones: how much cheaper a flop of
-// the factored path is (measured on random SDPs with a 22x22 block and 43 constraints of
-// 3..450 entries each, docs/benchmarks.md).
-constexpr double kBlas3Advantage = 6.0;
+// What a flop of the per-entry loops (scattered loads, short dots) costs in dgemm / dsyrk
+// flops.  Set so that the choice follows the measured crossover: on random SDPs with a 22x22
+// block and 43 constraints the factored path breaks even at ~20 random entries per
+// coefficient and wins from ~50 (1.4x) to dense (6x); on SDPLIB control2 it wins (15 against
+// 18-30 ms), on control4 and control5 it loses by ~20% and is not taken.
+constexpr double kBlas3Advantage = 8.0;
 // No more than this many doubles for the stacked coefficients of one block (32 MB).
 constexpr double kMaxStackedCoefs = 4.0 * 1024 * 1024;
 
 // Chooses, per PSD block, which variables get the dense Schur path.  The entrywise formula costs
-// nnz_i * nnz_j per pair; the dense one costs ~2 n^2 |cols_j| once plus nnz_i per pair.  Then
-// whether the whole block takes the factored path instead: 2 n^3 per coef for each of its two
-// products and n^2 per pair for the rank-k update.
+// nnz_i * nnz_j per pair; the dense one costs ~2 n^2 |cols_j| once (a dgemm) plus nnz_j n to
+// form X A_j and nnz_i per pair.  Then whether the whole block takes the factored path
+// instead: 2 n^3 per coef for each of its two products and n^2 per pair for the rank-k update,
+// all at BLAS-3 speed.
 void ChooseSchurPaths(CompiledBlock* block) {
   const double n = block->cone.dim;
   double total_nnz = 0.0;
   for (const auto& coef : block->coefs) total_nnz += static_cast<double>(coef.full.size());
+  // In units of a dgemm flop: the per-entry paths' loops count kBlas3Advantage each.
   double per_entry = 0.0;
   for (auto& coef : block->coefs) {
     const double nnz = static_cast<double>(coef.full.size());
     const double entrywise = nnz * total_nnz;
     const double dense = 2.0 * n * n * static_cast<double>(coef.cols.size()) + total_nnz;
     coef.dense_schur = dense < entrywise;
-    per_entry += std::min(dense, entrywise);
+    per_entry += coef.dense_schur
+                     ? 2.0 * n * n * static_cast<double>(coef.cols.size()) +
+                           kBlas3Advantage * (nnz * n + total_nnz)
+                     : kBlas3Advantage * entrywise;
   }
   const double nc = static_cast<double>(block->coefs.size());
   const double factored = 4.0 * n * n * n * nc + n * n * nc * nc;
   block->factored_schur = block->cone.dim >= kFactoredSchurMinDim && nc > 0 &&
-                          n * n * nc <= kMaxStackedCoefs && factored < kBlas3Advantage * per_entry;
+                          n * n * nc <= kMaxStackedCoefs && factored < per_entry;
   if (!block->factored_schur) return;
   const int ni = block->cone.dim;
   block->stacked_coefs = Eigen::MatrixXd::Zero(ni, ni * static_cast<Eigen::Index>(nc));

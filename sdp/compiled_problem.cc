@@ -87,6 +87,17 @@ void ChooseSchurPaths(CompiledBlock* block) {
     double* a = block->stacked_coefs.data() + static_cast<Eigen::Index>(q) * ni * ni;
     for (const auto& e : coef.full) a[e.row + e.col * ni] += e.value;
   }
+  if (!block->coef_vars_leading) return;
+  const Eigen::Index packed = static_cast<Eigen::Index>(ni) * (ni + 1) / 2;
+  block->packed_coefs = Eigen::MatrixXd::Zero(packed, static_cast<Eigen::Index>(nc));
+  block->packed_scratch = Eigen::VectorXd::Zero(packed);
+  for (Eigen::Index q = 0; q < static_cast<Eigen::Index>(nc); ++q) {
+    const double* a = block->stacked_coefs.data() + q * ni * ni;
+    double* out = block->packed_coefs.col(q).data();
+    for (int j = 0; j < ni; ++j) {
+      for (int i = 0; i <= j; ++i) *out++ = a[i + j * ni];
+    }
+  }
 }
 
 }  // namespace
@@ -182,10 +193,18 @@ void ApplyAdjoint(const CompiledProblem& cp, const Eigen::VectorXd& y, BlockMatr
     Eigen::MatrixXd& B = out->blocks[k];
     double* bd = B.data();
     if (block.factored_schur && block.coef_vars_leading) {
-      // Dense coefficients: vec(B) = [vec A_1 .. vec A_nc] y, one dgemv over the stacked copy.
-      const int nn = static_cast<int>(B.size());
-      Gemv(false, nn, static_cast<int>(block.coefs.size()), 1.0, block.stacked_coefs.data(), nn,
-           yd, 0.0, bd);
+      // Dense coefficients: packed(B) = [packed A_1 .. packed A_nc] y, one dgemv; then unpacked.
+      const int n = block.cone.dim;
+      double* pk = block.packed_scratch.data();
+      Gemv(false, static_cast<int>(block.packed_coefs.rows()), static_cast<int>(block.coefs.size()),
+           1.0, block.packed_coefs.data(), static_cast<int>(block.packed_coefs.rows()), yd, 0.0, pk);
+      for (int j = 0; j < n; ++j) {
+        for (int i = 0; i <= j; ++i) {
+          const double v = *pk++;
+          bd[i + j * n] = v;
+          bd[j + i * n] = v;
+        }
+      }
       if (subtract_a0) {
         for (const auto& e : block.flat_a0) bd[e.offset] -= e.value;
       }
@@ -206,9 +225,17 @@ void ApplyForward(const CompiledProblem& cp, const BlockMatrix& D, Eigen::Vector
     const auto& block = cp.blocks[k];
     const double* bd = D.blocks[k].data();
     if (block.factored_schur && block.coef_vars_leading) {
-      const int nn = static_cast<int>(D.blocks[k].size());
-      Gemv(true, nn, static_cast<int>(block.coefs.size()), 1.0, block.stacked_coefs.data(), nn,
-           bd, 1.0, od);
+      // <A_q, D> = sum over i <= j of w_ij A_q(i, j) D(i, j), w = 2 off the diagonal (A_q is
+      // symmetric; D is symmetrized, as the entrywise sum over both triangles does).
+      const int n = block.cone.dim;
+      double* pk = block.packed_scratch.data();
+      for (int j = 0; j < n; ++j) {
+        for (int i = 0; i < j; ++i) *pk++ = bd[i + j * n] + bd[j + i * n];
+        *pk++ = bd[j + j * n];
+      }
+      Gemv(true, static_cast<int>(block.packed_coefs.rows()), static_cast<int>(block.coefs.size()),
+           1.0, block.packed_coefs.data(), static_cast<int>(block.packed_coefs.rows()),
+           block.packed_scratch.data(), 1.0, od);
       continue;
     }
     for (const auto& e : block.flat) od[e.var] += e.value * bd[e.offset];

@@ -53,6 +53,12 @@ struct CompiledBlock {
   Eigen::MatrixXd stacked_coefs;
   /// factored_schur: coefs[q].var == q for every q, so the update goes straight into M.
   bool coef_vars_leading = false;
+  /// factored_schur with coef_vars_leading: the upper triangles packed (n (n+1)/2 x nc; entry
+  /// (i, j), i <= j, at row j (j+1)/2 + i), so that A(D) and A'(y) are one dgemv each over half
+  /// the memory of stacked_coefs; `packed_scratch` holds one packed matrix for them (scratch of
+  /// the const ApplyForward / ApplyAdjoint; a CompiledProblem serves one solve at a time).
+  Eigen::MatrixXd packed_coefs;
+  mutable Eigen::VectorXd packed_scratch;
   /// Vector cones: for each pair p <= q of coefs (q outer, p inner), the offset of the Schur
   /// entry M(min(var_p, var_q), max(..)) in the column-major m x m matrix.
   std::vector<long> schur_offset;

@@ -180,30 +180,38 @@ Row RunOne(const BenchProblem& bp, int repeat, const std::string& csdp, const fs
     }
   }
   row.has_csdp = !file.empty();
-  // certigeo's runs go back to back, then CSDP's.  certigeo is an in-process solver that the
-  // branch and bound calls thousands of times in a row, so its caches are warm in use; a CSDP
-  // process between two certigeo runs evicts them and adds ~0.3 ms to a 1 ms solve (measured on
-  // rand22), which is an artefact of the comparison, not a cost a user pays.  A CSDP run is a
-  // fresh process whatever the order.
+  // Rounds of one certigeo run and one CSDP run, so that both sample the same phases of a noisy
+  // host (2-core VMs here drift by 2x over tens of seconds; back-to-back blocks put a whole
+  // phase on one side of the ratio).  certigeo is an in-process solver that the branch and
+  // bound calls thousands of times in a row, so its caches are warm in use; a CSDP process
+  // just before evicts them and adds ~0.3 ms to a 1 ms solve (measured on rand22), an artefact
+  // of the comparison.  So a short solve is repeated kWarmRuns times untimed before its timed
+  // run.  A CSDP run is a fresh process whatever the order.
+  constexpr int kWarmRuns = 2;
+  constexpr double kWarmUpBelowSeconds = 0.05;
   std::vector<double> cg_t, cs_t;
-  for (int r = 0; r < repeat; ++r) {
-    const auto t0 = Clock::now();
-    const sdp::Solution sol = sdp::Solve(bp.problem, settings);
-    cg_t.push_back(Seconds(t0, Clock::now()));
-    row.cg_iters = sol.iterations;
-    row.cg_status = sdp::ToString(sol.status);
-    row.cg_obj = sol.cert.primal_obj;
-    if (r == 0 && cg_t.back() > kBigProblemSeconds) break;
-  }
-  const int csdp_runs = static_cast<int>(cg_t.size());  // as many runs as certigeo had
-  for (int r = 0; row.has_csdp && r < csdp_runs; ++r) {
-    const bench::CsdpResult cr = bench::RunCsdp(csdp, file, tmp.string());
-    cs_t.push_back(cr.wall_s);
-    row.csdp_iters = cr.iterations;
-    row.csdp_status = cr.status;
-    if (cr.has_objective) row.csdp_obj = cr.dual_obj;  // CSDP's dual = SDPA's primal c'y
-    else row.csdp_obj.reset();
-    if (r == 0 && cs_t.back() > kBigProblemSeconds) break;
+  bool cg_big = false, cs_big = false;
+  for (int r = 0; r < repeat && !(cg_big && (cs_big || !row.has_csdp)); ++r) {
+    if (!cg_big) {
+      const bool warm = r > 0 && cg_t.front() < kWarmUpBelowSeconds;
+      for (int w = 0; warm && w < kWarmRuns; ++w) (void)sdp::Solve(bp.problem, settings);
+      const auto t0 = Clock::now();
+      const sdp::Solution sol = sdp::Solve(bp.problem, settings);
+      cg_t.push_back(Seconds(t0, Clock::now()));
+      row.cg_iters = sol.iterations;
+      row.cg_status = sdp::ToString(sol.status);
+      row.cg_obj = sol.cert.primal_obj;
+      cg_big = r == 0 && cg_t.back() > kBigProblemSeconds;
+    }
+    if (row.has_csdp && !cs_big) {
+      const bench::CsdpResult cr = bench::RunCsdp(csdp, file, tmp.string());
+      cs_t.push_back(cr.wall_s);
+      row.csdp_iters = cr.iterations;
+      row.csdp_status = cr.status;
+      if (cr.has_objective) row.csdp_obj = cr.dual_obj;  // CSDP's dual = SDPA's primal c'y
+      else row.csdp_obj.reset();
+      cs_big = r == 0 && cs_t.back() > kBigProblemSeconds;
+    }
   }
   row.runs = static_cast<int>(cg_t.size());
   row.cg_time = Median(cg_t);

@@ -57,7 +57,7 @@ bool GramIsDense(const ConicProblem& p) {
   }
   const double cells =
       static_cast<double>(p.num_vars()) * static_cast<double>(SvecDimension(p.cones));
-  return cells > 0.0 && cells <= 4.0 * 1024 * 1024 && 10.0 * nnz >= cells;
+  return cells >= 4096.0 && cells <= 4.0 * 1024 * 1024 && 10.0 * nnz >= cells;
 }
 
 Eigen::MatrixXd DenseGram(const ConicProblem& p) {

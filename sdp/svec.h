@@ -19,7 +19,9 @@ long SvecDimension(const std::vector<Cone>& cones);
 Eigen::SparseMatrix<double> SvecConstraintRows(const ConicProblem& p);
 
 /// True when S S' (S = SvecConstraintRows(p)) is better formed densely: S has at least a tenth
-/// of its entries nonzero and fits in 32 MB as a dense matrix.  Eigen's sparse product then
+/// of its entries nonzero, at least 4096 of them (below, the BLAS call and the dense buffers cost
+/// more than the sparse product: the 1x1 SDP's one-shot solve went from 13 to 20 us) and fits
+/// in 32 MB as a dense matrix.  Eigen's sparse product then
 /// costs ~10x a dense rank-k update (3 ms against 0.1 ms for 43 dense constraints on a 22 x 22
 /// block), and building the sparse S from triplets costs as much again.
 bool GramIsDense(const ConicProblem& p);

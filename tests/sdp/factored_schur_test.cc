@@ -145,9 +145,17 @@ TEST(FactoredSchur, DenseGramEqualsTheSparseProduct) {
     const Eigen::MatrixXd sparse = Eigen::MatrixXd(S * S.transpose());
     const Eigen::MatrixXd dense = DenseGram(p);
     EXPECT_LE((dense - sparse).norm(), 1e-12 * sparse.norm()) << "density " << density;
+    // 20 x 78 cells: too few for the dense path, whatever the density.
+    EXPECT_FALSE(GramIsDense(p)) << "density " << density;
+  }
+  for (const double density : {0.02, 0.5}) {
+    const ConicProblem p = RandomProblem(rng, 30, 40, density, 3);  // 40 x 466 cells
+    const Eigen::SparseMatrix<double> S = SvecConstraintRows(p);
     EXPECT_EQ(GramIsDense(p), 10.0 * static_cast<double>(S.nonZeros()) >=
                                   static_cast<double>(S.rows()) * static_cast<double>(S.cols()))
         << "density " << density;
+    EXPECT_LE((DenseGram(p) - Eigen::MatrixXd(S * S.transpose())).norm(),
+              1e-12 * Eigen::MatrixXd(S * S.transpose()).norm());
   }
 }
 

@@ -50,14 +50,31 @@ Eigen::SparseMatrix<double> SvecConstraintRows(const ConicProblem& p) {
   return S;
 }
 
+namespace {
+
+// Up to this many cells of S, S S' is formed densely whatever the density, by Eigen's product
+// (no BLAS call, the same bits on every machine): the sparse product and the sparse LDL' cost
+// more than the whole rest of a tiny solve (the 1x1 SDP: ~15% of a one-shot solve).
+constexpr double kSmallGramCells = 4096.0;
+// Above it, densely (one dsyrk) when at least this share of S is nonzero; 32 MB at most.
+constexpr double kDenseGramShare = 0.1;
+constexpr double kMaxDenseGramCells = 4.0 * 1024 * 1024;
+
+double SvecCells(const ConicProblem& p) {
+  return static_cast<double>(p.num_vars()) * static_cast<double>(SvecDimension(p.cones));
+}
+
+}  // namespace
+
 bool GramIsDense(const ConicProblem& p) {
+  const double cells = SvecCells(p);
+  if (cells <= kSmallGramCells) return true;
+  if (cells > kMaxDenseGramCells) return false;
   double nnz = 0.0;
   for (const auto& a : p.A) {
     for (const auto& part : a.parts) nnz += static_cast<double>(part.entries.size());
   }
-  const double cells =
-      static_cast<double>(p.num_vars()) * static_cast<double>(SvecDimension(p.cones));
-  return cells >= 4096.0 && cells <= 4.0 * 1024 * 1024 && 10.0 * nnz >= cells;
+  return nnz >= kDenseGramShare * cells;
 }
 
 Eigen::MatrixXd DenseGram(const ConicProblem& p) {
@@ -65,6 +82,7 @@ Eigen::MatrixXd DenseGram(const ConicProblem& p) {
   const int dim = static_cast<int>(SvecDimension(p.cones));
   Eigen::MatrixXd St = Eigen::MatrixXd::Zero(dim, m);  // column i = row i of S
   ForEachSvecEntry(p, [&St](int i, long idx, double v) { St(idx, i) += v; });
+  if (SvecCells(p) <= kSmallGramCells) return St.transpose() * St;
   Eigen::MatrixXd G = Eigen::MatrixXd::Zero(m, m);
   SyrkUpperTrans(m, dim, 1.0, St.data(), std::max(1, dim), 0.0, G.data(), std::max(1, m));
   for (int j = 0; j < m; ++j) {

@@ -18,16 +18,15 @@ long SvecDimension(const std::vector<Cone>& cones);
 /// S S' is the Gram matrix of the trace inner products <A_i, A_j>.
 Eigen::SparseMatrix<double> SvecConstraintRows(const ConicProblem& p);
 
-/// True when S S' (S = SvecConstraintRows(p)) is better formed densely: S has at least a tenth
-/// of its entries nonzero, at least 4096 of them (below, the BLAS call and the dense buffers cost
-/// more than the sparse product: the 1x1 SDP's one-shot solve went from 13 to 20 us) and fits
-/// in 32 MB as a dense matrix.  Eigen's sparse product then
-/// costs ~10x a dense rank-k update (3 ms against 0.1 ms for 43 dense constraints on a 22 x 22
-/// block), and building the sparse S from triplets costs as much again.
+/// True when S S' (S = SvecConstraintRows(p)) is better formed densely: always for small S (at
+/// most 4096 cells, where the sparse product and a sparse LDL' cost more than a tiny solve);
+/// above that when at least a tenth of S is nonzero and S fits in 32 MB as a dense matrix
+/// (Eigen's sparse product then costs ~10x a dense rank-k update: 3 ms against 0.1 ms for 43
+/// dense constraints on a 22 x 22 block, and building the sparse S costs as much again).
 bool GramIsDense(const ConicProblem& p);
 
 /// S S' as a dense symmetric matrix (both triangles), S' formed densely straight from the
-/// problem's entries, then one dsyrk.
+/// problem's entries, then Eigen's product (small S) or one dsyrk.
 Eigen::MatrixXd DenseGram(const ConicProblem& p);
 
 }  // namespace certigeo::sdp::internal

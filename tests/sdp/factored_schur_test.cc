@@ -145,8 +145,8 @@ TEST(FactoredSchur, DenseGramEqualsTheSparseProduct) {
     const Eigen::MatrixXd sparse = Eigen::MatrixXd(S * S.transpose());
     const Eigen::MatrixXd dense = DenseGram(p);
     EXPECT_LE((dense - sparse).norm(), 1e-12 * sparse.norm()) << "density " << density;
-    // 20 x 78 cells: too few for the dense path, whatever the density.
-    EXPECT_FALSE(GramIsDense(p)) << "density " << density;
+    // 20 x 78 cells: the dense path, whatever the density.
+    EXPECT_TRUE(GramIsDense(p)) << "density " << density;
   }
   for (const double density : {0.02, 0.5}) {
     const ConicProblem p = RandomProblem(rng, 30, 40, density, 3);  // 40 x 466 cells

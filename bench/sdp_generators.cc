@@ -156,6 +156,22 @@ sdp::ConicProblem MakeOrbitopeFit(int num_residuals, bool as_lmi, std::uint64_t 
   return p;
 }
 
+namespace {
+
+// The standard-form generators' common end: A0 dense random symmetric (one normal per upper
+// entry, row by row), then c_k = <A_k, I> (the trace: diagonal entries), so X0 = I is feasible.
+void AddRandomObjectiveAndTraceRhs(int n, Rng* rng, sdp::ConicProblem* p) {
+  for (int i = 0; i < n; ++i)
+    for (int j = i; j < n; ++j) p->A0.Add(0, i, j, rng->Normal());
+  p->Normalize();
+  for (std::size_t k = 0; k < p->A.size(); ++k)
+    for (const auto& part : p->A[k].parts)
+      for (const auto& e : part.entries)
+        if (e.row == e.col) p->c(static_cast<Eigen::Index>(k)) += e.value;
+}
+
+}  // namespace
+
 sdp::ConicProblem MakeRandomStandardSdp(int n, int m, int nnz_per, std::uint64_t seed) {
   Rng rng(seed);
   sdp::ConicProblem p;
@@ -180,14 +196,7 @@ sdp::ConicProblem MakeRandomStandardSdp(int n, int m, int nnz_per, std::uint64_t
       Ak.Add(0, i, j, rng.Uniform(0.5, 1.5) * (rng.Uniform() < 0.5 ? -1.0 : 1.0));
     }
   }
-  for (int i = 0; i < n; ++i)
-    for (int j = i; j < n; ++j) p.A0.Add(0, i, j, rng.Normal());
-  p.Normalize();
-  // c_k = <A_k, I> = trace of A_k (diagonal entries only).
-  for (int k = 0; k < m; ++k)
-    for (const auto& part : p.A[static_cast<std::size_t>(k)].parts)
-      for (const auto& e : part.entries)
-        if (e.row == e.col) p.c(k) += e.value;
+  AddRandomObjectiveAndTraceRhs(n, &rng, &p);
   return p;
 }
 
@@ -202,13 +211,7 @@ sdp::ConicProblem MakeDenseStandardSdp(int n, int m, std::uint64_t seed) {
     for (int i = 0; i < n; ++i)
       for (int j = i; j < n; ++j) p.A[static_cast<std::size_t>(k)].Add(0, i, j, rng.Normal());
   }
-  for (int i = 0; i < n; ++i)
-    for (int j = i; j < n; ++j) p.A0.Add(0, i, j, rng.Normal());
-  p.Normalize();
-  for (int k = 0; k < m; ++k)
-    for (const auto& part : p.A[static_cast<std::size_t>(k)].parts)
-      for (const auto& e : part.entries)
-        if (e.row == e.col) p.c(k) += e.value;
+  AddRandomObjectiveAndTraceRhs(n, &rng, &p);
   return p;
 }
 

@@ -88,16 +88,7 @@ ConicProblem RandomFeasibleProblem(std::mt19937_64& rng, int n1, int n2, int nl,
   BlockMatrix A0 = BlockMatrix::Zeros(p.cones);
   for (int i = 0; i < m; ++i) AddTo(p.cones, p.A[i], y0[i], &A0);
   for (int b = 0; b < 3; ++b) A0.blocks[b] -= Z0.blocks[b];
-  for (int b = 0; b < 3; ++b) {
-    const Eigen::MatrixXd& B = A0.blocks[b];
-    for (int r = 0; r < B.rows(); ++r) {
-      if (p.cones[b].kind == ConeKind::PSD) {
-        for (int c = r; c < B.cols(); ++c) p.A0.Add(b, r, c, B(r, c));
-      } else {
-        p.A0.Add(b, r, r, B(r, 0));
-      }
-    }
-  }
+  certigeo::sdp::testing::AddDenseA0(A0, &p);
   p.Normalize();
   return p;
 }

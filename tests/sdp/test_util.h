@@ -43,4 +43,20 @@ inline ConicProblem IntervalProblem(double upper) {
   return p;
 }
 
+/// p.A0 += the dense block matrix A0 (upper triangles of PSD blocks; element r of a vector cone
+/// as its entry (r, r)).
+inline void AddDenseA0(const BlockMatrix& A0, ConicProblem* p) {
+  for (size_t b = 0; b < p->cones.size(); ++b) {
+    const Eigen::MatrixXd& B = A0.blocks[b];
+    const int k = static_cast<int>(b);
+    for (int r = 0; r < B.rows(); ++r) {
+      if (p->cones[b].kind == ConeKind::PSD) {
+        for (int c = r; c < B.cols(); ++c) p->A0.Add(k, r, c, B(r, c));
+      } else {
+        p->A0.Add(k, r, r, B(r, 0));
+      }
+    }
+  }
+}
+
 }  // namespace certigeo::sdp::testing

@@ -157,6 +157,7 @@ CompiledProblem Compile(const ConicProblem& problem) {
     for (const auto& coef : block.coefs) total += (psd ? 2 : 1) * coef.upper.size();
     block.flat.reserve(total);
     for (const auto& coef : block.coefs) flatten(coef.upper, coef.var, &block.flat);
+    block.flat_a0.reserve((psd ? 2 : 1) * block.a0.size());
     flatten(block.a0, 0, &block.flat_a0);
     if (psd) {
       ChooseSchurPaths(&block);
@@ -167,6 +168,7 @@ CompiledProblem Compile(const ConicProblem& problem) {
       }
       const size_t nc = block.coefs.size();
       block.schur_offset.clear();
+      if (block.cone.kind != ConeKind::Zero) block.schur_offset.reserve(nc * (nc + 1) / 2);
       // Zero blocks enter the Schur system through Bz, not through these offsets.
       for (size_t q = 0; q < nc && block.cone.kind != ConeKind::Zero; ++q) {
         for (size_t p = 0; p <= q; ++p) {
@@ -176,9 +178,11 @@ CompiledProblem Compile(const ConicProblem& problem) {
         }
       }
       if (block.cone.kind == ConeKind::SecondOrder) {
-        Eigen::MatrixXd jb = block.dense_coefs;
-        jb.bottomRows(jb.rows() - 1) *= -1.0;
-        block.soc_bjb = block.dense_coefs.transpose() * jb;
+        // B'JB = b0 b0' - B_rest' B_rest (b0' the first row of B, B_rest the others): no copy of B.
+        const Eigen::Index nr = block.dense_coefs.rows();
+        block.soc_bjb = block.dense_coefs.row(0).transpose() * block.dense_coefs.row(0);
+        block.soc_bjb.noalias() -= block.dense_coefs.bottomRows(nr - 1).transpose() *
+                                   block.dense_coefs.bottomRows(nr - 1);
       }
     }
   }

@@ -180,9 +180,11 @@ CompiledProblem Compile(const ConicProblem& problem) {
       if (block.cone.kind == ConeKind::SecondOrder) {
         // B'JB = b0 b0' - B_rest' B_rest (b0' the first row of B, B_rest the others): no copy of B.
         const Eigen::Index nr = block.dense_coefs.rows();
+        // Lazy products: these are tiny (dim x nc), where Eigen's blocked gemm spends its time
+        // packing (2% of a one-shot orbsoc40 solve).
         block.soc_bjb = block.dense_coefs.row(0).transpose() * block.dense_coefs.row(0);
-        block.soc_bjb.noalias() -= block.dense_coefs.bottomRows(nr - 1).transpose() *
-                                   block.dense_coefs.bottomRows(nr - 1);
+        block.soc_bjb.noalias() -= block.dense_coefs.bottomRows(nr - 1).transpose().lazyProduct(
+            block.dense_coefs.bottomRows(nr - 1));
       }
     }
   }

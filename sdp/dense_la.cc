@@ -53,15 +53,11 @@ void ConfigureBlasThreads() {
 void Gemm(bool trans_a, bool trans_b, double alpha, const Eigen::MatrixXd& A,
           const Eigen::MatrixXd& B, double beta, Eigen::MatrixXd* C) {
   const int m = static_cast<int>(C->rows());
-  const int n = static_cast<int>(C->cols());
-  const int k = static_cast<int>(trans_a ? A.rows() : A.cols());
-  if (m == 0 || n == 0) return;
-  const char ta = trans_a ? 'T' : 'N';
-  const char tb = trans_b ? 'T' : 'N';
   const int lda = std::max<int>(1, static_cast<int>(A.rows()));
   const int ldb = std::max<int>(1, static_cast<int>(B.rows()));
-  const int ldc = std::max(1, m);
-  dgemm_(&ta, &tb, &m, &n, &k, &alpha, A.data(), &lda, B.data(), &ldb, &beta, C->data(), &ldc);
+  Gemm(trans_a, trans_b, m, static_cast<int>(C->cols()),
+       static_cast<int>(trans_a ? A.rows() : A.cols()), alpha, A.data(), lda, B.data(), ldb, beta,
+       C->data(), std::max(1, m));
 }
 
 void Gemm(bool trans_a, bool trans_b, int m, int n, int k, double alpha, const double* A, int lda,

@@ -53,9 +53,9 @@ void IpmState::Allocate(const CompiledProblem& cp) {
     switch (block.cone.kind) {
       case ConeKind::PSD:
         sc.LX = sc.LZ = sc.Zinv = Eigen::MatrixXd::Zero(n, n);
-        if (UsesExplicitInverse(n)) sc.LXinv = sc.LZinv = sc.LX;
+        if (UsesExplicitInverse(n)) sc.LXinv = sc.LX;
+        if (UsesExplicitInverse(n) || block.factored_schur) sc.LZinv = sc.LX;  // shape only
         if (block.factored_schur) {
-          sc.LZinv = sc.LX;
           sc.schur_u = Eigen::MatrixXd::Zero(n, n * nc);
           sc.schur_b = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n) * n, nc);
           if (!block.coef_vars_leading) sc.schur_s = Eigen::MatrixXd::Zero(nc, nc);

@@ -30,8 +30,13 @@ void PrintHuman(const sdp::Solution& sol, bool verified, const std::string& note
   std::printf("residuals         primal %.3e, dual %.3e\n", c.res_primal, c.res_dual);
   std::printf("min eigenvalues   X %.3e, Z %.3e\n", c.min_eig_X, c.min_eig_Z);
   std::printf("safe bounds       [%.12e, %.12e]\n", c.safe_lower_bound, c.safe_upper_bound);
+  std::string restarts;
+  if (sol.restarts > 0) {
+    restarts = " (" + std::to_string(sol.restarts) +
+               (sol.restarts == 1 ? " restart)" : " restarts)");
+  }
   std::printf("iterations        %d in %.4f s%s\n", sol.iterations, sol.time.solve_s,
-              sol.restarts > 0 ? (" (" + std::to_string(sol.restarts) + " restarts)").c_str() : "");
+              restarts.c_str());
   std::printf("certificate       %s%s%s\n", verified ? "verified" : "NOT verified",
               verified ? "" : ": ", verified ? "" : note.c_str());
 }

@@ -1,12 +1,15 @@
 // Randomized cross-check against the `csdp` binary (Debian coinor-csdp) on generated problems
 // that are strictly feasible on both sides, so the optimum is finite and attained.
 // The problems go through WriteSdpa, so the writer is exercised on the way.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include <sys/wait.h>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -24,24 +27,52 @@ using certigeo::sdp::testing::TestRng;
 
 bool HaveCsdp() { return std::system("command -v csdp > /dev/null 2>&1") == 0; }
 
-// Runs csdp on `file`; returns its primal objective value (SDPA convention, same as ours).
-bool RunCsdp(const fs::path& file, double* value) {
+// CSDP's two objective values (both in the SDPA convention, the same as ours).
+struct CsdpResult {
+  double primal = 0.0, dual = 0.0;
+  bool reduced_accuracy = false;  // exit status 3
+  double dimacs_max = 0.0;        // the largest of CSDP's six DIMACS error measures
+};
+
+// Runs csdp on `file`.  Accepted: exit status 0 (solved) and 3 ("partial success: SDP solved
+// with reduced accuracy", which CSDP reports on some of these problems with some BLAS kernels:
+// trial 0 with OpenBLAS's Zen kernels ends with a 6e-7 gap and a 7.7e-7 dual infeasibility);
+// the caller then widens its tolerance by CSDP's own reported errors.  On failure *why holds
+// the exit status and the end of csdp's output.
+bool RunCsdp(const fs::path& file, CsdpResult* result, std::string* why) {
   const fs::path log = fs::path(file).concat(".log");
   // Built with a stream: GCC 12 warns falsely (-Wrestrict) on chained std::string operator+.
   std::ostringstream cmd_stream;
   cmd_stream << "csdp " << file.string() << " " << file.string() << ".sol > " << log.string()
              << " 2>&1";
   const std::string cmd = cmd_stream.str();
-  if (std::system(cmd.c_str()) != 0) return false;
+  const int rc = std::system(cmd.c_str());
   std::ifstream in(log);
-  std::string line;
+  std::string line, tail;
+  int found = 0;
   while (std::getline(in, line)) {
-    const std::string key = "Primal objective value:";
-    if (line.rfind(key, 0) == 0) {
-      *value = std::strtod(line.c_str() + key.size(), nullptr);
-      return true;
+    tail += line + "\n";
+    if (tail.size() > 600) tail.erase(0, tail.size() - 600);
+    for (const auto& [key, out] : {std::pair<std::string, double*>{"Primal objective value:",
+                                                                   &result->primal},
+                                   std::pair<std::string, double*>{"Dual objective value:",
+                                                                   &result->dual}}) {
+      if (line.rfind(key, 0) == 0) {
+        *out = std::strtod(line.c_str() + key.size(), nullptr);
+        ++found;
+      }
+    }
+    const std::string dimacs = "DIMACS error measures:";
+    if (line.rfind(dimacs, 0) == 0) {
+      std::istringstream errs(line.substr(dimacs.size()));
+      double e = 0.0;
+      while (errs >> e) result->dimacs_max = std::max(result->dimacs_max, std::abs(e));
     }
   }
+  const int status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  result->reduced_accuracy = status == 3;
+  if ((status == 0 || status == 3) && found == 2) return true;
+  *why = "csdp exit status " + std::to_string(status) + ", output ends:\n" + tail;
   return false;
 }
 
@@ -93,18 +124,24 @@ ConicProblem RandomFeasibleProblem(std::mt19937_64& rng, int n1, int n2, int nl,
   return p;
 }
 
-// Solves p with certigeo and with the csdp binary (through `file`): optimal, verified, and the
-// same objective to 1e-6.
+// Solves p with certigeo and with the csdp binary (through `file`): optimal, verified, and
+// within 1e-6 of CSDP's objective (widened by CSDP's errors when it reports reduced accuracy).
 void ExpectMatchesCsdp(const ConicProblem& p, const fs::path& file, const std::string& label) {
   std::string why;
   ASSERT_TRUE(WriteSdpa(p, file.string(), &why)) << why;
-  double csdp_value = 0.0;
-  ASSERT_TRUE(RunCsdp(file, &csdp_value)) << "csdp failed on " << file;
+  CsdpResult csdp;
+  ASSERT_TRUE(RunCsdp(file, &csdp, &why)) << label << ": csdp failed on " << file << ": " << why;
   const Settings settings;
   const Solution sol = Solve(p, settings);
   ASSERT_TRUE(IsOptimal(sol.status)) << label << ": " << sol.message;
   EXPECT_TRUE(VerifyCertificate(p, sol, settings, &why)) << label << ": " << why;
-  EXPECT_NEAR(sol.cert.primal_obj, csdp_value, 1e-6 * (1.0 + std::abs(csdp_value))) << label;
+  // 1e-6 relative; when CSDP solved with reduced accuracy, plus its own gap and the largest
+  // of its (relative) DIMACS errors: its objectives are then only that good.
+  double tol = 1e-6 * (1.0 + std::abs(csdp.primal));
+  if (csdp.reduced_accuracy) {
+    tol += std::abs(csdp.primal - csdp.dual) + csdp.dimacs_max * (1.0 + std::abs(csdp.primal));
+  }
+  EXPECT_NEAR(sol.cert.primal_obj, csdp.primal, tol) << label;
 }
 
 fs::path ScratchDir(const char* name) {

@@ -77,6 +77,7 @@ void ChooseSchurPaths(CompiledBlock* block) {
   const double factored = 4.0 * n * n * n * nc + n * n * nc * nc;
   block->factored_schur = block->cone.dim >= kFactoredSchurMinDim && nc > 0 &&
                           n * n * nc <= kMaxStackedCoefs && factored < per_entry;
+  block->schur_flops = block->factored_schur ? factored : per_entry;
   if (!block->factored_schur) return;
   const int ni = block->cone.dim;
   block->stacked_coefs = Eigen::MatrixXd::Zero(ni, ni * static_cast<Eigen::Index>(nc));

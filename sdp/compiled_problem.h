@@ -49,6 +49,9 @@ struct CompiledBlock {
   /// from the scaled coefficients B_q = L_Z^-1 A_q L_X (AddPsdSchurFactored): dense products
   /// and one rank-k update instead of the per-entry formulas of AddPsdSchur.
   bool factored_schur = false;
+  /// Estimated cost of this block's share of the Schur complement per iterate, in dgemm flops
+  /// (the cost model of ChooseSchurPaths, for the path chosen).
+  double schur_flops = 0.0;
   /// factored_schur: [A_1 ... A_nc] (n x n nc), both triangles of every coef.
   Eigen::MatrixXd stacked_coefs;
   /// factored_schur: coefs[q].var == q for every q, so the update goes straight into M.

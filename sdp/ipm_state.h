@@ -54,6 +54,7 @@ struct IpmState {
   std::vector<long double> ld_dz, ld_t, ld_dx;
   std::vector<long double> ld_dy, ld_best, ld_r, ld_schur, ld_diag;
   std::vector<int> ld_live;  // PSD: indices of the columns of dz with a nonzero
+  std::vector<int> ld_rows;  // PSD: indices of the nonzero rows of one column of dz
   bool ld_refine = false;     // every cone block is small enough and there are no Zero blocks
   double ld_floor = 0.0;      // absolute miss |A(dX) - rb| below which the fallback never runs
   int ld_schur_state = 0;     // long double Schur factor for this iterate: 0 none, 1 ok, -1 failed

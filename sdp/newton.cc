@@ -19,6 +19,41 @@ namespace {
 // ~n^3 x87 operations per block and per round).
 constexpr int kLdRefineMaxDim = 40;
 constexpr int kLdRefineMaxVars = 400;
+// Larger blocks, below this order, allow it when its long double Schur matrix is cheap: at most
+// kLdSchurBudget x87 multiply-adds (~2 ns each) to form and factor, per iterate that needs it,
+// and at most kLdSchurShare of the double Schur complement's modelled cost (x87 work runs ~15x
+// slower per unit, so 0.2 is ~3x a double iterate).  SDPLIB control4 (blocks 40 and 20,
+// m = 231: 2.0e7 and 0.17) then ends solved in 21 iterations instead of stalling at a 1e-6 gap
+// after 35 (0.67 against 0.42 s); control5 (6.1e7, 0.18) would take 4.5x as long (6.4 s) and
+// qap7 (1.9e7, 0.36) 9x, both still almost_solved.
+constexpr int kLdBudgetMaxDim = 64;
+constexpr double kLdSchurBudget = 3e7;
+constexpr double kLdSchurShare = 0.2;
+
+// x87 multiply-adds to form the long double Schur matrix (one operator column per variable:
+// n^2 per column of A_j in each block, plus the products with A_j's entries) and to factor it.
+double LdSchurCost(const CompiledProblem& cp) {
+  const double m = cp.m;
+  double cost = m * m * m / 3.0;
+  for (const auto& b : cp.blocks) {
+    const double n = b.cone.dim;
+    for (const auto& coef : b.coefs) {
+      cost += b.cone.kind == ConeKind::PSD ? n * (n * static_cast<double>(coef.cols.size()) +
+                                                  static_cast<double>(coef.full.size()))
+                                           : n;
+    }
+  }
+  return cost;
+}
+
+// The double Schur complement's modelled cost per iterate (ChooseSchurPaths' units), factor
+// included.
+double DoubleSchurCost(const CompiledProblem& cp) {
+  const double m = cp.m;
+  double cost = m * m * m / 3.0;
+  for (const auto& b : cp.blocks) cost += b.schur_flops;
+  return cost;
+}
 // The long double solve runs when the double one misses A(dX) = rb by this fraction of |rb|.
 constexpr double kLdTrigger = 1e-3;
 }  // namespace
@@ -98,18 +133,22 @@ void IpmState::Allocate(const CompiledProblem& cp) {
   dy_corr = Eigen::VectorXd::Zero(m);
   dy_before_cg = Eigen::VectorXd::Zero(m);
   int max_sq = 0;
-  ld_refine = nz == 0;
+  int max_psd = 0;
   for (const auto& b : cp.blocks) {
     const int n = b.cone.dim;
     max_sq = std::max(max_sq, b.cone.kind == ConeKind::PSD ? n * n : n);
-    if (b.cone.kind == ConeKind::PSD && n >= kLdRefineMaxDim) ld_refine = false;
+    if (b.cone.kind == ConeKind::PSD) max_psd = std::max(max_psd, n);
   }
-  if (m > kLdRefineMaxVars) ld_refine = false;
+  const double ld_cost = LdSchurCost(cp);
+  ld_refine = nz == 0 && ((max_psd < kLdRefineMaxDim && m <= kLdRefineMaxVars) ||
+                          (max_psd < kLdBudgetMaxDim && ld_cost <= kLdSchurBudget &&
+                           ld_cost <= kLdSchurShare * DoubleSchurCost(cp)));
   ld_dz.assign(max_sq, 0.0L);
   ld_t.assign(max_sq, 0.0L);
   ld_dx.assign(max_sq, 0.0L);
   ld_dy.assign(m, 0.0L);
   ld_live.assign(max_sq, 0);  // PSD: indices of the nonzero columns of dz
+  ld_rows.assign(max_sq, 0);  // ... and of the nonzero rows of one of them
   ld_best.assign(m, 0.0L);
   ld_r.assign(m, 0.0L);
   ld_schur.assign(ld_refine ? static_cast<size_t>(m) * m : 0, 0.0L);
@@ -513,18 +552,47 @@ void LongDoubleApply(const CompiledProblem& cp, IpmState* s, const long double* 
           for (int l = 0; l < n && !nonzero; ++l) nonzero = dz[l + j * n] != 0.0L;
           if (nonzero) live[num_live++] = j;
         }
+        // Every entry is summed in the order of the plain dot product (l, then q, ascending),
+        // so the result does not depend on the loop structure: zero entries of dz are skipped
+        // (x * 0 added to a sum that starts at +0 never changes it), and the second product
+        // keeps four sums in registers (x87 80-bit loads and stores are slow: updating dx
+        // column by column in memory was twice as slow as the dot form, four sums at once are
+        // 1.4x faster than it).
+        int* rows = s->ld_rows.data();
         for (int q = 0; q < num_live; ++q) {
           const int j = live[q];
+          const long double* dzj = dz + j * n;
+          int num_rows = 0;
+          for (int l = 0; l < n; ++l) {
+            if (dzj[l] != 0.0L) rows[num_rows++] = l;
+          }
           for (int i = 0; i < n; ++i) {
             long double acc = 0.0L;
-            for (int l = 0; l < n; ++l) acc += x[i + l * n] * dz[l + j * n];
+            for (int r = 0; r < num_rows; ++r) acc += x[i + rows[r] * n] * dzj[rows[r]];
             t[i + j * n] = acc;
           }
         }
         for (int j = 0; j < n; ++j) {
-          for (int i = 0; i < n; ++i) {
+          const double* zij = zi + j * n;
+          int i = 0;
+          for (; i + 3 < n; i += 4) {
+            long double a0 = 0.0L, a1 = 0.0L, a2 = 0.0L, a3 = 0.0L;
+            for (int q = 0; q < num_live; ++q) {
+              const double z = zij[live[q]];
+              const long double* tq = t + live[q] * n + i;
+              a0 += tq[0] * z;
+              a1 += tq[1] * z;
+              a2 += tq[2] * z;
+              a3 += tq[3] * z;
+            }
+            dx[i + j * n] = a0;
+            dx[i + 1 + j * n] = a1;
+            dx[i + 2 + j * n] = a2;
+            dx[i + 3 + j * n] = a3;
+          }
+          for (; i < n; ++i) {
             long double acc = 0.0L;
-            for (int q = 0; q < num_live; ++q) acc += t[i + live[q] * n] * zi[live[q] + j * n];
+            for (int q = 0; q < num_live; ++q) acc += t[i + live[q] * n] * zij[live[q]];
             dx[i + j * n] = acc;
           }
         }
@@ -584,33 +652,41 @@ long double LdNorm(const long double* v, int m) {
   return std::sqrt(sq);
 }
 
-// Lower Cholesky of the m x m column-major matrix in place; false if not positive definite.
+// Cholesky M = U'U of the m x m column-major matrix in place, on the upper triangle (the strict
+// lower one is not touched); false if not positive definite.  U(k, j) sits at a[k + j m], so
+// every inner product runs down two contiguous columns: the row-oriented form of the same
+// recurrence read L(j, k) = U(k, j) with stride m and was bound by cache misses (control5,
+// m = 351: 0.15 s per factor).  The operations and their order are those of the lower form.
 bool LdCholesky(long double* a, int m) {
   for (int j = 0; j < m; ++j) {
-    long double d = a[j + j * m];
-    for (int k = 0; k < j; ++k) d -= a[j + k * m] * a[j + k * m];
+    long double* uj = a + static_cast<long>(j) * m;
+    long double d = uj[j];
+    for (int k = 0; k < j; ++k) d -= uj[k] * uj[k];
     if (!(d > 0.0L)) return false;
-    const long double ljj = std::sqrt(d);
-    a[j + j * m] = ljj;
+    const long double ujj = std::sqrt(d);
+    uj[j] = ujj;
     for (int i = j + 1; i < m; ++i) {
-      long double v = a[i + j * m];
-      for (int k = 0; k < j; ++k) v -= a[i + k * m] * a[j + k * m];
-      a[i + j * m] = v / ljj;
+      long double* ui = a + static_cast<long>(i) * m;
+      long double v = ui[j];
+      for (int k = 0; k < j; ++k) v -= ui[k] * uj[k];
+      ui[j] = v / ujj;
     }
   }
   return true;
 }
 
-void LdCholeskySolve(const long double* l, int m, long double* b) {
+// b = (U'U)^-1 b with U from LdCholesky.
+void LdCholeskySolve(const long double* u, int m, long double* b) {
   for (int i = 0; i < m; ++i) {
+    const long double* ui = u + static_cast<long>(i) * m;
     long double v = b[i];
-    for (int k = 0; k < i; ++k) v -= l[i + k * m] * b[k];
-    b[i] = v / l[i + i * m];
+    for (int k = 0; k < i; ++k) v -= ui[k] * b[k];
+    b[i] = v / ui[i];
   }
   for (int i = m - 1; i >= 0; --i) {
     long double v = b[i];
-    for (int k = i + 1; k < m; ++k) v -= l[k + i * m] * b[k];
-    b[i] = v / l[i + i * m];
+    for (int k = i + 1; k < m; ++k) v -= u[i + static_cast<long>(k) * m] * b[k];
+    b[i] = v / u[i + static_cast<long>(i) * m];
   }
 }
 
@@ -624,21 +700,22 @@ double LongDoubleNewton(const CompiledProblem& cp, IpmState* s, double tol, doub
     for (int j = 0; j < m; ++j) {
       LongDoubleApply(cp, s, nullptr, j, false, dX, dZ, M + static_cast<long>(j) * m);
     }
-    // Column j holds rows i <= j; LdCholesky reads the lower triangle.
-    const auto mirror_upper = [M, m] {
+    // Column j holds rows i <= j, the upper triangle LdCholesky works on.  A copy in the strict
+    // lower triangle and the saved diagonal restore M for a retry with a shift.
+    const auto restore_upper = [M, m] {
       for (int j = 0; j < m; ++j) {
         for (int i = 0; i < j; ++i) {
-          M[j + static_cast<long>(i) * m] = M[i + static_cast<long>(j) * m];
+          M[i + static_cast<long>(j) * m] = M[j + static_cast<long>(i) * m];
         }
       }
     };
-    mirror_upper();
+    for (int j = 0; j < m; ++j) {
+      for (int i = 0; i < j; ++i) M[j + static_cast<long>(i) * m] = M[i + static_cast<long>(j) * m];
+    }
     // Near the end of an ill-posed solve the long double M can still be numerically singular
     // (hinf14: cond(X) cond(Z^-1) ~ 1e16+).  Then factor it with a small diagonal shift: the
     // refinement below works against the exact operator, so the shifted factor only has to be
     // a good preconditioner, as in the double path.
-    // LdCholesky overwrites the lower triangle and the diagonal only: the strict upper triangle
-    // and the saved diagonal restore M for the next attempt.
     long double* diag = s->ld_diag.data();
     long double dmax = 0.0L;
     for (int j = 0; j < m; ++j) {
@@ -650,8 +727,8 @@ double LongDoubleNewton(const CompiledProblem& cp, IpmState* s, double tol, doub
     for (int attempt = 0; attempt < 4; ++attempt) {
       if (attempt > 0) {
         shift = (attempt == 1 ? 1e-17L : shift * 1e3L) * std::max(1.0L, dmax);
+        restore_upper();
         for (int j = 0; j < m; ++j) M[j + static_cast<long>(j) * m] = diag[j] + shift;
-        mirror_upper();
       }
       if (LdCholesky(M, m)) {
         s->ld_schur_state = attempt == 0 ? 1 : 2;

@@ -78,8 +78,7 @@ double PrintedPrecision(const Published& p) {
 
 
 // Problems on which the solver is known to fall short of the target (see docs/sdp.md):
-// control4 and control5 stall in the AlmostSolved tier with the dual objective 1.4e-6 and
-// 6.2e-6 from the table (the primal within 1e-7); hinf13 and hinf15 end in numerical_error (CSDP ends them with a 5e-3 gap and "stuck"); and three
+// hinf13 and hinf15 end in numerical_error (CSDP ends them with a 5e-3 gap and "stuck"); and three
 // published hinf values disagree with both certigeo and CSDP: hinf5 (3.63e+02 lies above a
 // feasible point, see Hinf5PublishedValueIsAboveAFeasiblePoint), hinf6 (4.490e+02, both solvers
 // end at 448.94, 1.3e-4 below) and hinf12 (2e-1, both end below 1e-3 with |y| past 1e10: the
@@ -88,8 +87,8 @@ double PrintedPrecision(const Published& p) {
 // value must be within 1e-3 of the published one, except hinf5 (shown wrong below) and hinf12
 // (not proven wrong, but CSDP agrees with certigeo; compared in docs/benchmarks.md).
 bool IsKnownShortfall(const std::string& name) {
-  static const std::vector<std::string> kShort = {"control4", "control5", "hinf5", "hinf6",
-                                                  "hinf12",   "hinf13",   "hinf15"};
+  static const std::vector<std::string> kShort = {"hinf5", "hinf6", "hinf12", "hinf13",
+                                                  "hinf15"};
   return std::find(kShort.begin(), kShort.end(), name) != kShort.end();
 }
 

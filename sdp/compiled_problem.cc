@@ -80,23 +80,24 @@ void ChooseSchurPaths(CompiledBlock* block) {
   block->schur_flops = block->factored_schur ? factored : per_entry;
   if (!block->factored_schur) return;
   const int ni = block->cone.dim;
-  block->stacked_coefs = Eigen::MatrixXd::Zero(ni, ni * static_cast<Eigen::Index>(nc));
+  const Eigen::Index rows = ni * static_cast<Eigen::Index>(nc);  // leading dimension
+  block->stacked_coefs = Eigen::MatrixXd::Zero(rows, ni);
   block->coef_vars_leading = true;
   for (size_t q = 0; q < block->coefs.size(); ++q) {
     const BlockCoef& coef = block->coefs[q];
     block->coef_vars_leading = block->coef_vars_leading && coef.var == static_cast<int>(q);
-    double* a = block->stacked_coefs.data() + static_cast<Eigen::Index>(q) * ni * ni;
-    for (const auto& e : coef.full) a[e.row + e.col * ni] += e.value;
+    double* a = block->stacked_coefs.data() + static_cast<Eigen::Index>(q) * ni;
+    for (const auto& e : coef.full) a[e.row + e.col * rows] += e.value;
   }
   if (!block->coef_vars_leading) return;
   const Eigen::Index packed = static_cast<Eigen::Index>(ni) * (ni + 1) / 2;
   block->packed_coefs = Eigen::MatrixXd::Zero(packed, static_cast<Eigen::Index>(nc));
   block->packed_scratch = Eigen::VectorXd::Zero(packed);
   for (Eigen::Index q = 0; q < static_cast<Eigen::Index>(nc); ++q) {
-    const double* a = block->stacked_coefs.data() + q * ni * ni;
+    const double* a = block->stacked_coefs.data() + q * ni;
     double* out = block->packed_coefs.col(q).data();
     for (int j = 0; j < ni; ++j) {
-      for (int i = 0; i <= j; ++i) *out++ = a[i + j * ni];
+      for (int i = 0; i <= j; ++i) *out++ = a[i + j * rows];
     }
   }
 }

@@ -52,7 +52,8 @@ struct CompiledBlock {
   /// Estimated cost of this block's share of the Schur complement per iterate, in dgemm flops
   /// (the cost model of ChooseSchurPaths, for the path chosen).
   double schur_flops = 0.0;
-  /// factored_schur: [A_1 ... A_nc] (n x n nc), both triangles of every coef.
+  /// factored_schur: [A_1; ...; A_nc] stacked vertically ((n nc) x n, A_q(i, j) at
+  /// i + n q + n nc j), both triangles of every coef.
   Eigen::MatrixXd stacked_coefs;
   /// factored_schur: coefs[q].var == q for every q, so the update goes straight into M.
   bool coef_vars_leading = false;

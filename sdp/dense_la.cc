@@ -20,6 +20,9 @@ void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, 
             const int* incy);
 void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha,
             const double* a, const int* lda, const double* beta, double* c, const int* ldc);
+void dtrmm_(const char* side, const char* uplo, const char* transa, const char* diag,
+            const int* m, const int* n, const double* alpha, const double* a, const int* lda,
+            double* b, const int* ldb);
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info);
 void dtrtri_(const char* uplo, const char* diag, const int* n, double* a, const int* lda,
              int* info);
@@ -74,6 +77,12 @@ void Gemv(bool trans_a, int m, int n, double alpha, const double* A, int lda, co
   const char ta = trans_a ? 'T' : 'N';
   const int inc = 1;
   dgemv_(&ta, &m, &n, &alpha, A, &lda, x, &inc, &beta, y, &inc);
+}
+
+void TrmmLower(bool left, int m, int n, const double* L, int ldl, double* B, int ldb) {
+  const char side = left ? 'L' : 'R', uplo = 'L', trans = 'N', diag = 'N';
+  const double one = 1.0;
+  dtrmm_(&side, &uplo, &trans, &diag, &m, &n, &one, L, &ldl, B, &ldb);
 }
 
 void SyrkUpperTrans(int n, int k, double alpha, const double* A, int lda, double beta, double* C,

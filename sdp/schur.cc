@@ -220,10 +220,23 @@ void AddPsdSchurFactored(const CompiledBlock& block, const Eigen::MatrixXd& LX,
   const int n = static_cast<int>(LX.rows());
   const int nc = static_cast<int>(block.coefs.size());
   const int nn = n * n;
-  Gemm(false, false, 1.0, R, block.stacked_coefs, 0.0, u);  // [R A_1 .. R A_nc]
-  for (int q = 0; q < nc; ++q) {
-    Gemm(false, false, n, n, n, 1.0, u->data() + static_cast<Eigen::Index>(q) * nn, n, LX.data(),
-         n, 0.0, b->data() + static_cast<Eigen::Index>(q) * nn, n);
+  // Both factors are triangular: two dtrmm over all coefs at once take half the flops of
+  // dense products and no per-coef call.  The coefs are stacked vertically, [A_1; ..; A_nc]
+  // ((n nc) x n, A_q(i, j) at i + n q + n nc j), so the right product with LX is one call (it
+  // acts on rows, whatever their order), and the same memory read as an n x (nc n) matrix
+  // (column q + nc j = column j of A_q LX) takes the left product with R in one call too.
+  double* w = u->data();
+  const double* a = block.stacked_coefs.data();
+  std::copy(a, a + static_cast<Eigen::Index>(nn) * nc, w);
+  TrmmLower(false, n * nc, n, LX.data(), n, w, n * nc);  // A_q LX
+  TrmmLower(true, n, nc * n, R.data(), n, w, n);         // R A_q LX, same layout
+  // vec(B_q) as column q of an n^2 x nc matrix for the rank-k update.
+  double* bv = b->data();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index q = 0; q < nc; ++q) {
+      const double* from = w + q * n + j * n * nc;
+      std::copy(from, from + n, bv + q * nn + j * n);
+    }
   }
   const int ldm = static_cast<int>(M->rows());
   if (block.coef_vars_leading) {

@@ -24,7 +24,7 @@ constexpr int kLdRefineMaxVars = 400;
 // and at most kLdSchurShare of the double Schur complement's modelled cost (x87 work runs ~15x
 // slower per unit, so 0.2 is ~3x a double iterate).  SDPLIB control4 (blocks 40 and 20,
 // m = 231: 2.0e7 and 0.17) then ends solved in 21 iterations instead of stalling at a 1e-6 gap
-// after 35 (0.67 against 0.42 s); control5 (6.1e7, 0.18) would take 4.5x as long (6.4 s) and
+// after 35 (0.46-0.50 against 0.42 s); control5 (6.1e7, 0.18) would take 4.5x as long (6.4 s) and
 // qap7 (1.9e7, 0.36) 9x, both still almost_solved.
 constexpr int kLdBudgetMaxDim = 64;
 constexpr double kLdSchurBudget = 3e7;

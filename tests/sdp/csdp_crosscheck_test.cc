@@ -37,8 +37,8 @@ struct CsdpResult {
 // Runs csdp on `file`.  Accepted: exit status 0 (solved) and 3 ("partial success: SDP solved
 // with reduced accuracy", which CSDP reports on some of these problems with some BLAS kernels:
 // trial 0 with OpenBLAS's Zen kernels ends with a 6e-7 gap and a 7.7e-7 dual infeasibility);
-// the caller then widens its tolerance by CSDP's own reported errors.  On failure *why holds
-// the exit status and the end of csdp's output.
+// the caller then widens its tolerance by CSDP's own reported errors, which must be at most
+// 1e-4.  On failure *why holds the exit status and the end of csdp's output.
 bool RunCsdp(const fs::path& file, CsdpResult* result, std::string* why) {
   const fs::path log = fs::path(file).concat(".log");
   // Built with a stream: GCC 12 warns falsely (-Wrestrict) on chained std::string operator+.
@@ -71,8 +71,14 @@ bool RunCsdp(const fs::path& file, CsdpResult* result, std::string* why) {
   }
   const int status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
   result->reduced_accuracy = status == 3;
-  if ((status == 0 || status == 3) && found == 2) return true;
-  *why = "csdp exit status " + std::to_string(status) + ", output ends:\n" + tail;
+  // A "partial success" only serves as a reference while CSDP's own errors stay small: a
+  // loose one would let almost any answer pass.
+  const bool usable = status == 0 || (status == 3 && result->dimacs_max <= 1e-4);
+  if (usable && found == 2) return true;
+  *why = "csdp exit status " + std::to_string(status) +
+         (status == 3 ? " with DIMACS error " + std::to_string(result->dimacs_max) + " > 1e-4"
+                      : std::string()) +
+         ", output ends:\n" + tail;
   return false;
 }
 

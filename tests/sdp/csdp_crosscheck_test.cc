@@ -75,9 +75,10 @@ bool RunCsdp(const fs::path& file, CsdpResult* result, std::string* why) {
   // loose one would let almost any answer pass.
   const bool usable = status == 0 || (status == 3 && result->dimacs_max <= 1e-4);
   if (usable && found == 2) return true;
+  const bool too_inaccurate = status == 3 && result->dimacs_max > 1e-4;
   *why = "csdp exit status " + std::to_string(status) +
-         (status == 3 ? " with DIMACS error " + std::to_string(result->dimacs_max) + " > 1e-4"
-                      : std::string()) +
+         (too_inaccurate ? " with DIMACS error " + std::to_string(result->dimacs_max) + " > 1e-4"
+                         : std::string()) +
          ", output ends:\n" + tail;
   return false;
 }

@@ -25,10 +25,13 @@ nlohmann::json SdpResultJson(const sdp::ConicProblem& problem, const sdp::Soluti
   j["min_eig_Z"] = Number(c.min_eig_Z);
   j["safe_lower_bound"] = Number(c.safe_lower_bound);
   j["safe_upper_bound"] = Number(c.safe_upper_bound);
-  // Which y proves the upper bound: the returned one, or one of the solver's last iterates
-  // (Certificate::upper_bound_y; the final y can sit on the boundary within rounding).
+  // Which y proves the upper bound: the returned one, another of the solver's iterates (the
+  // final y can sit on the boundary within rounding; a stalled solve passed a lower one), or a
+  // blend of the lowest iterate with another witness (Certificate::upper_bound_blend).
   if (c.upper_bound_y.size() == 0) {
     j["safe_upper_bound_witness"] = nullptr;
+  } else if (c.upper_bound_blend > 0.0) {
+    j["safe_upper_bound_witness"] = "blended_iterate";
   } else {
     j["safe_upper_bound_witness"] =
         c.upper_bound_y == solution.y ? "returned_y" : "earlier_iterate";

@@ -283,7 +283,8 @@ bool InCone(const ConicProblem& p, const BlockMatrix& X) {
 
 Certificate ComputeCertificate(const ConicProblem& p, const Eigen::VectorXd& y,
                                const BlockMatrix& X, double y_bound,
-                               const std::vector<Eigen::VectorXd>* upper_candidates) {
+                               const std::vector<Eigen::VectorXd>* upper_candidates,
+                               const Eigen::VectorXd* lower_candidate) {
   Certificate cert;
   const ZWithError ze = ZFromYWithError(p, y);
   const BlockMatrix& Z = ze.Z;
@@ -336,6 +337,30 @@ Certificate ComputeCertificate(const ConicProblem& p, const Eigen::VectorXd& y,
       if (yc.size() != y.size() || yc == y) continue;
       if (CertifiedUpperBound(p, yc, a0_norm, &cert.safe_upper_bound)) {
         cert.upper_bound_y = yc;
+        break;
+      }
+    }
+  }
+  if (lower_candidate && lower_candidate->size() == y.size() &&
+      p.c.dot(*lower_candidate) < cert.safe_upper_bound) {
+    // Z is affine in y: blending the candidate with a certified witness y_w moves Z towards
+    // Z(y_w), which clears the test, at a cost in c'y linear in the weight.  The candidate of a
+    // stalled solve often sits within rounding of the boundary (SDPLIB hinf15: smallest
+    // eigenvalue 3.8e-9 against a formation error of 8.5e-9), where a small weight suffices.
+    const bool has_witness = cert.upper_bound_y.size() == y.size();
+    for (const double w : {0.0, 0.01, 0.03, 0.1, 0.3}) {
+      if (w > 0.0 && !has_witness) break;
+      const Eigen::VectorXd yc = w == 0.0 ? *lower_candidate
+                                          : ((1.0 - w) * *lower_candidate +
+                                             w * cert.upper_bound_y).eval();
+      if (!(p.c.dot(yc) < cert.safe_upper_bound)) break;
+      double bound = kInf;
+      if (CertifiedUpperBound(p, yc, a0_norm, &bound)) {
+        if (bound < cert.safe_upper_bound) {
+          cert.safe_upper_bound = bound;
+          cert.upper_bound_y = yc;
+          cert.upper_bound_blend = w;
+        }
         break;
       }
     }

@@ -22,9 +22,14 @@ namespace certigeo::sdp {
 /// boundary within that error, so `upper_candidates` (optional, tried in order) may list
 /// other points, typically the solver's last iterates, which are further inside: the first
 /// that clears the test gives the upper bound and is stored as Certificate::upper_bound_y.
+/// `lower_candidate` (optional) is one more point whose c'y is below y's, typically the
+/// lowest-objective iterate with Z(y) near K that the solver saw (a stalled solve ends at a
+/// worse point than one it passed): it replaces the bound when it clears the same test with a
+/// lower value.  Every candidate is checked from the data alone, like y.
 Certificate ComputeCertificate(const ConicProblem& problem, const Eigen::VectorXd& y,
                                const BlockMatrix& X, double y_bound,
-                               const std::vector<Eigen::VectorXd>* upper_candidates = nullptr);
+                               const std::vector<Eigen::VectorXd>* upper_candidates = nullptr,
+                               const Eigen::VectorXd* lower_candidate = nullptr);
 
 /// Residual of the infeasibility ray in `solution` (recomputed from the data):
 ///   PrimalInfeasible: ||A(X)||_2 / <A0, X>, +inf unless X is in K and <A0, X> > 0;

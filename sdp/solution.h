@@ -50,11 +50,16 @@ struct Certificate {
   double safe_lower_bound = 0.0;
   /// An upper bound on (P): c'y' + rounding for a y' whose Z(y') is proven in K against the
   /// eigensolver's and the formation's rounding error (Zero blocks: to 1e-12 relative, which
-  /// floating point cannot prove); y' is the returned y or, when that sits on the boundary
-  /// within rounding, one of the solver's last iterates (upper_bound_y).  Else +infinity.
+  /// floating point cannot prove); y' is the returned y, or one of the solver's last iterates
+  /// when that sits on the boundary within rounding, or the lowest-objective iterate near K
+  /// when that one certifies a lower value (a stalled solve); see upper_bound_y.  Else +infinity.
   double safe_upper_bound = 0.0;
   /// The y' that proves safe_upper_bound (empty when the bound is +infinity).
   Eigen::VectorXd upper_bound_y;
+  /// 0 when upper_bound_y is a point the solver visited; w in (0, 1) when it is the blend
+  /// (1 - w) y_low + w y_w of the lowest-objective iterate y_low, which sits within rounding of
+  /// the boundary, with another witness y_w (ComputeCertificate's lower_candidate).
+  double upper_bound_blend = 0.0;
   /// For infeasibility statuses: the residual of the normalized ray (0 otherwise).
   double ray_residual = 0.0;
   /// PrimalInfeasible with Settings::y_bound = Y > 0: true when the ray X proves, despite

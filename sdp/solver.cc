@@ -84,7 +84,14 @@ struct Solver::Impl {
   Eigen::MatrixXd recent_y;
   int recent_count = 0, recent_next = 0;
   void RememberY();
+  // The iterate with the lowest c'y among those whose Z residual meets tol_feas, over every run
+  // of one Solve(): a stalled solve (SDPLIB hinf13) passes points with a lower objective than
+  // the one it returns, and such a point, once certified, is the better safe upper bound.
+  Eigen::VectorXd lowest_y;
+  double lowest_obj = std::numeric_limits<double>::infinity();
+  void RememberLowest(const Measures& me);
   std::vector<Eigen::VectorXd> RecentYNewestFirst() const;  // in the full problem's variables
+  Eigen::VectorXd ToFullVariables(const Eigen::VectorXd& y) const;  // zeros where presolved out
 
   void Prepare();  // compiles the (reduced or full) problem and sizes the workspaces
   void InitialPoint();
@@ -200,6 +207,7 @@ Solution Solver::Impl::Run(const Strategy& strategy, double time_limit_s) {
   for (; it <= settings.max_iter; ++it) {
     const Measures me = Measure();
     RememberY();
+    RememberLowest(me);
     if (settings.verbose) {
       std::fprintf(stderr,
                    "%3d  pobj % .9e  dobj % .9e  gap %.2e  pinf %.2e  dinf %.2e  mu %.2e  "
@@ -385,16 +393,20 @@ Solution Solver::Impl::Run(const Strategy& strategy, double time_limit_s) {
                    " dependent constraints removed)";
   }
   const std::vector<Eigen::VectorXd> upper_candidates = RecentYNewestFirst();
+  const Eigen::VectorXd lowest_full = ToFullVariables(lowest_y);
   auto export_point = [&] {
-    if (presolved) {
-      sol.y = Eigen::VectorXd::Zero(problem->num_vars());
-      for (size_t j = 0; j < keep.size(); ++j) sol.y[keep[j]] = s.y[static_cast<Eigen::Index>(j)];
-    } else {
-      sol.y = s.y;
-    }
+    sol.y = ToFullVariables(s.y);
     sol.X = s.X;
     sol.Z = s.Z;
-    sol.cert = ComputeCertificate(*problem, sol.y, sol.X, settings.y_bound, &upper_candidates);
+    // The lowest iterate only after a stall (a solve that met the full tolerances, or that a
+    // limit stopped, ends at its best point), and only when it is lower by more than the gap
+    // tolerance: nothing else is worth its eigenvalues.
+    const double obj = cp.c.dot(s.y);
+    const bool stalled = status == Status::NumericalError || status == Status::AlmostSolved;
+    const bool lower =
+        stalled && lowest_obj < obj - settings.tol_gap_rel * (1.0 + std::abs(obj));
+    sol.cert = ComputeCertificate(*problem, sol.y, sol.X, settings.y_bound, &upper_candidates,
+                                  lower ? &lowest_full : nullptr);
   };
   export_point();
   if (status == Status::Solved && sol.iterations > 0 &&
@@ -456,6 +468,8 @@ std::string Restarts(int k) { return std::to_string(k) + (k == 1 ? " restart" : 
 
 Solution Solver::Impl::RunWithRestarts() {
   const auto start = Clock::now();
+  lowest_y.resize(cp.m);  // sized here: the copies in the loop then allocate nothing
+  lowest_obj = std::numeric_limits<double>::infinity();
   Solution first = Run(kStrategies[0], settings.time_limit_s);
   if (first.status != Status::NumericalError) return first;
   int iterations = first.iterations;
@@ -469,7 +483,15 @@ Solution Solver::Impl::RunWithRestarts() {
     Solution sol = Run(kStrategies[k], limit);
     iterations += sol.iterations;
     restarts = k;
-    if (sol.status == Status::NumericalError) continue;
+    if (sol.status == Status::NumericalError) {
+      // Every run's safe upper bound is proven by its own witness: keep the lowest.
+      if (sol.cert.safe_upper_bound < first.cert.safe_upper_bound) {
+        first.cert.safe_upper_bound = sol.cert.safe_upper_bound;
+        first.cert.upper_bound_y = sol.cert.upper_bound_y;
+        first.cert.upper_bound_blend = sol.cert.upper_bound_blend;
+      }
+      continue;
+    }
     sol.iterations = iterations;
     sol.restarts = restarts;
     sol.time.solve_s = Seconds(start);
@@ -508,17 +530,24 @@ void Solver::Impl::RememberY() {
   recent_count = std::min(recent_count + 1, kRecentIterates);
 }
 
+void Solver::Impl::RememberLowest(const Measures& me) {
+  if (!(me.pinf <= settings.tol_feas) || !(me.pobj < lowest_obj)) return;
+  lowest_obj = me.pobj;
+  lowest_y = s.y;
+}
+
+Eigen::VectorXd Solver::Impl::ToFullVariables(const Eigen::VectorXd& y) const {
+  if (!presolved || y.size() == 0) return y;
+  Eigen::VectorXd full = Eigen::VectorXd::Zero(problem->num_vars());
+  for (size_t i = 0; i < keep.size(); ++i) full[keep[i]] = y[static_cast<Eigen::Index>(i)];
+  return full;
+}
+
 std::vector<Eigen::VectorXd> Solver::Impl::RecentYNewestFirst() const {
   std::vector<Eigen::VectorXd> out;
   for (int j = 1; j <= recent_count; ++j) {
-    const auto col = recent_y.col((recent_next - j + kRecentIterates) % kRecentIterates);
-    if (presolved) {
-      Eigen::VectorXd full = Eigen::VectorXd::Zero(problem->num_vars());
-      for (size_t i = 0; i < keep.size(); ++i) full[keep[i]] = col[static_cast<Eigen::Index>(i)];
-      out.push_back(std::move(full));
-    } else {
-      out.emplace_back(col);
-    }
+    out.push_back(
+        ToFullVariables(recent_y.col((recent_next - j + kRecentIterates) % kRecentIterates)));
   }
   return out;
 }

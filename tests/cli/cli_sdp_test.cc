@@ -86,6 +86,23 @@ TEST(CliSdp, RunsWithTheBetterBlasKernelsWhenOpenBlasFellBack) {
       << without.out;
 }
 
+// A stalled solve claims nothing (exit 1, numerical_error) yet still proves an upper bound:
+// hinf15's lowest-objective iterate, blended with another witness, is LMI-feasible at ~24.45,
+// below the range [24.5, 25.5) that SDPLIB's 2.5e+01 allows (sdplib_test.cc re-checks it).
+TEST(CliSdp, StalledSolveReportsItsBestProvenUpperBound) {
+  const fs::path file = fs::path(CERTIGEO_SHARED_DATA_DIR) / "sdplib" / "hinf15.dat-s";
+  if (!fs::exists(file)) GTEST_SKIP() << "SDPLIB data not found at " << file;
+  const CliOut r = RunCli("sdp " + file.string() + " --json");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "numerical_error");
+  EXPECT_FALSE(j["certificate_verified"].get<bool>());
+  ASSERT_TRUE(j["safe_upper_bound"].is_number());
+  EXPECT_LT(j["safe_upper_bound"].get<double>(), 24.5);
+  EXPECT_LT(j["safe_upper_bound"].get<double>(), j["primal_objective"].get<double>());
+  EXPECT_EQ(j["safe_upper_bound_witness"], "blended_iterate");
+}
+
 TEST(CliSdp, InfeasibleProblemsAreCertifiedAnswers) {
   CliOut r = RunCli("sdp " + Bundled("infd1.dat-s") + " --json");
   EXPECT_EQ(r.exit_code, 0) << r.out;

@@ -1,7 +1,8 @@
 // "No heap allocation inside the iteration loop" (issue 2): every workspace is sized in Setup().
 // This binary counts malloc calls (Eigen, std containers and operator new all end there) while
 // Solve() runs with an iteration limit of k and of k + 2: setup-free, both runs pay the same
-// for the result and its certificate (whose candidate list is full after 6 iterations), so any
+// for the result and its certificate (whose candidate list is full after 6 iterations; the
+// lowest-objective candidate is passed only after a stall, not at an iteration limit), so any
 // difference is an allocation made by an iteration.
 #include <atomic>
 #include <cstdlib>

@@ -182,6 +182,46 @@ TEST(Certificate, UpperBoundWitnessReproducesItsBound) {
 
 // Z(y) = (y - 1, -y) >= 0 asks for y >= 1 and y <= 0: infeasible.  The ray X = (1, 1) has
 // A(X) = 0 and <A0, X> = 1 > 0, so it proves that no y in any box is feasible.
+// The lowest-objective candidate of a stalled solve (ComputeCertificate's lower_candidate) on
+// min y s.t. y - 1 >= 0, with the returned y = 2 certified (bound ~2).
+Certificate WithLowerCandidate(double candidate) {
+  const ConicProblem p = OneByOneProblem();
+  const Eigen::VectorXd y = Eigen::VectorXd::Constant(1, 2.0);
+  const Eigen::VectorXd lower = Eigen::VectorXd::Constant(1, candidate);
+  return ComputeCertificate(p, y, BlockMatrix::Zeros(p.cones), 0.0, nullptr, &lower);
+}
+
+TEST(Certificate, LowerCandidateInsideKGivesTheLowerBound) {
+  const Certificate cert = WithLowerCandidate(1.5);
+  EXPECT_GT(cert.safe_upper_bound, 1.5);
+  EXPECT_LE(cert.safe_upper_bound, 1.5 + 1e-14);
+  ASSERT_EQ(cert.upper_bound_y.size(), 1);
+  EXPECT_EQ(cert.upper_bound_y[0], 1.5);
+  EXPECT_EQ(cert.upper_bound_blend, 0.0);
+}
+
+TEST(Certificate, LowerCandidateOnTheBoundaryIsBlendedWithTheWitness) {
+  // y = 1 gives Z = 0 exactly: no proof.  1% of the witness y = 2 moves Z to 0.01, which clears
+  // the test: the bound is c'y = 1.01, not the witness's 2.
+  const Certificate cert = WithLowerCandidate(1.0);
+  ASSERT_EQ(cert.upper_bound_y.size(), 1);
+  EXPECT_NEAR(cert.upper_bound_y[0], 1.01, 1e-15);
+  EXPECT_EQ(cert.upper_bound_blend, 0.01);
+  EXPECT_GE(cert.safe_upper_bound, cert.upper_bound_y[0]);
+  EXPECT_LE(cert.safe_upper_bound, 1.01 + 1e-14);
+}
+
+TEST(Certificate, LowerCandidateOutsideKOrHigherChangesNothing) {
+  // y = 0.5 (Z = -0.5): every blend up to 30% of the witness is still outside K.
+  for (const double candidate : {0.5, 3.0}) {
+    const Certificate cert = WithLowerCandidate(candidate);
+    ASSERT_EQ(cert.upper_bound_y.size(), 1) << candidate;
+    EXPECT_EQ(cert.upper_bound_y[0], 2.0) << candidate;
+    EXPECT_GT(cert.safe_upper_bound, 2.0) << candidate;
+    EXPECT_LE(cert.safe_upper_bound, 2.0 + 1e-14) << candidate;
+  }
+}
+
 TEST(Certificate, InfeasibilityIsProvenWithinTheBox) {
   ConicProblem p = IntervalProblem(0.0);
   p.Normalize();

@@ -78,14 +78,16 @@ double PrintedPrecision(const Published& p) {
 
 
 // Problems on which the solver is known to fall short of the target (see docs/sdp.md):
-// hinf13 and hinf15 end in numerical_error (CSDP ends them with a 5e-3 gap and "stuck"); and three
-// published hinf values disagree with both certigeo and CSDP: hinf5 (3.63e+02 lies above a
-// feasible point, see Hinf5PublishedValueIsAboveAFeasiblePoint), hinf6 (4.490e+02, both solvers
-// end at 448.94, 1.3e-4 below) and hinf12 (2e-1, both end below 1e-3 with |y| past 1e10: the
-// infimum is approached as |y| grows).  They are still held to the rule that matters most: no
-// claim may be false.  If one of them claims an optimum, its certificate must verify and its
-// value must be within 1e-3 of the published one, except hinf5 (shown wrong below) and hinf12
-// (not proven wrong, but CSDP agrees with certigeo; compared in docs/benchmarks.md).
+// hinf13 and hinf15 end in numerical_error (CSDP ends them with a 5e-3 gap and "stuck"), and
+// their published values lie above a certified feasible point (Hinf13/15PublishedValueIs-
+// AboveAFeasiblePoint); and three more published hinf values disagree with both certigeo and
+// CSDP: hinf5 (3.63e+02 lies above a feasible point, Hinf5PublishedValueIsAboveAFeasiblePoint),
+// hinf6 (4.490e+02, both solvers end at 448.94, 1.3e-4 below) and hinf12 (2e-1, both end below
+// 1e-3 with |y| past 1e10: the infimum is approached as |y| grows).  They are still held to the
+// rule that matters most: no claim may be false.  If one of them claims an optimum, its
+// certificate must verify and its value must be within 1e-3 of the published one, except hinf5,
+// hinf13 and hinf15 (shown wrong below) and hinf12 (not proven wrong, but CSDP agrees with
+// certigeo; compared in docs/benchmarks.md).
 bool IsKnownShortfall(const std::string& name) {
   static const std::vector<std::string> kShort = {"hinf5", "hinf6", "hinf12", "hinf13",
                                                   "hinf15"};
@@ -93,7 +95,9 @@ bool IsKnownShortfall(const std::string& name) {
 }
 
 // Published values that both solvers contradict (see above): only the certificate is checked.
-bool PublishedValueIsWrong(const std::string& name) { return name == "hinf5" || name == "hinf12"; }
+bool PublishedValueIsWrong(const std::string& name) {
+  return name == "hinf5" || name == "hinf12" || name == "hinf13" || name == "hinf15";
+}
 
 class Sdplib : public ::testing::TestWithParam<std::string> {};
 
@@ -188,13 +192,17 @@ TEST(SdplibInfeasible, ReportedWithCertificate) {
   if (found == 0) GTEST_SKIP() << "no infp/infd files in " << kDir;
 }
 
-// The published hinf5 value cannot be right: the solver's y is feasible for the LMI (recomputed
-// here from the file: every block of sum y_i F_i - F_0 is positive definite by more than a
-// worst-case bound on the round-off of forming it), so the minimum is at most c'y ~ 362.3, while
-// 3.63e+02 puts it in [362.5, 363.5) (CSDP ends at 362.30 / 362.44).  This is why hinf5 is a
-// known shortfall against the table while its solve is not wrong; the check fails if the solver
-// stops returning such a point.  (hinf12 cannot be checked this way: its |y| grows past 1e10
-// and the round-off bound exceeds Z's smallest eigenvalue.)
+// The published hinf5, hinf13 and hinf15 values cannot be right: the witness y of the solver's
+// safe upper bound is feasible for the LMI (recomputed here from the file: every block of
+// sum y_i F_i - F_0 is positive definite by more than a worst-case bound on the round-off of
+// forming it), so the minimum is at most c'y, below the range the printed value allows:
+//   hinf5:  c'y ~ 362.29, while 3.63e+02 puts it in [362.5, 363.5) (CSDP ends at 362.30 / 362.44);
+//   hinf13: c'y ~ 44.86, while 4.6e+01 puts it in [45.5, 46.5);
+//   hinf15: c'y ~ 24.45, while 2.5e+01 puts it in [24.5, 25.5).
+// The witness is the lowest-objective iterate the runs passed (blended with 1% of another
+// witness for hinf15); hinf13 and hinf15 end in numerical_error, hinf5 almost_solved.  The check fails if the solver stops returning such a point.  (hinf12 cannot
+// be checked this way: its |y| grows past 1e10 and the round-off bound exceeds Z's smallest
+// eigenvalue.)
 void ExpectFeasiblePointBelow(const std::string& name, double below, double above) {
   const fs::path file = kDir / (name + ".dat-s");
   if (!fs::exists(file)) GTEST_SKIP() << "SDPLIB data not found at " << file;
@@ -202,33 +210,43 @@ void ExpectFeasiblePointBelow(const std::string& name, double below, double abov
   const auto problem = ReadSdpa(file.string(), &err);
   ASSERT_TRUE(problem) << err.message;
   const Solution sol = Solve(*problem, Settings());
-  ASSERT_EQ(sol.y.size(), problem->c.size());
+  const Eigen::VectorXd& y = sol.cert.upper_bound_y;
+  ASSERT_EQ(y.size(), problem->c.size()) << name << ": no safe upper bound";
   BlockMatrix Z = BlockMatrix::Zeros(problem->cones);
-  double size = 0.0;  // sum_i |y_i| |F_i|_F + |F_0|_F: the scale of the round-off in Z
+  // |F_0| + sum_i |y_i| |F_i|, entrywise: the scale of the round-off in each entry of Z.
+  BlockMatrix size = BlockMatrix::Zeros(problem->cones);
   for (int i = 0; i < static_cast<int>(problem->A.size()); ++i) {
-    AddTo(problem->cones, problem->A[i], sol.y[i], &Z);
+    AddTo(problem->cones, problem->A[i], y[i], &Z);
     BlockMatrix Fi = BlockMatrix::Zeros(problem->cones);
     AddTo(problem->cones, problem->A[i], 1.0, &Fi);
-    for (const auto& b : Fi.blocks) size += std::abs(sol.y[i]) * b.norm();
+    for (std::size_t k = 0; k < Fi.blocks.size(); ++k) {
+      size.blocks[k] += std::abs(y[i]) * Fi.blocks[k].cwiseAbs();
+    }
   }
   AddTo(problem->cones, problem->A0, -1.0, &Z);
-  // Each entry of Z is a sum of m + 1 products: its rounding is at most gamma(m + 1) times the
-  // sum of their magnitudes (Higham), so the error matrix has Frobenius norm at most
-  // gamma(m + 1) size, which bounds its effect on every eigenvalue (Weyl); the symmetric QR
-  // eigensolver adds a backward error charged as 16 n eps |Z_k|_F (as the certificate does).
+  BlockMatrix F0 = BlockMatrix::Zeros(problem->cones);
+  AddTo(problem->cones, problem->A0, 1.0, &F0);
+  // Each entry of Z is a sum of at most m + 1 products: its rounding is at most gamma(m + 1)
+  // times the sum of their magnitudes (Higham), so the error matrix of block k has Frobenius
+  // norm at most gamma(m + 1) |size_k|_F, which bounds its effect on every eigenvalue (Weyl);
+  // the symmetric QR eigensolver adds a backward error charged as 16 n eps |Z_k|_F (as the
+  // certificate does).
   const double eps = std::numeric_limits<double>::epsilon();
   const double t = static_cast<double>(problem->A.size() + 1);
-  const double forming = t * eps / (1.0 - t * eps) * size;
   for (std::size_t k = 0; k < Z.blocks.size(); ++k) {
     ASSERT_EQ(problem->cones[k].kind, ConeKind::PSD);
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Z.blocks[k], Eigen::EigenvaluesOnly);
     const double n = static_cast<double>(Z.blocks[k].rows());
+    const double forming = t * eps / (1.0 - t * eps) * (size.blocks[k] + F0.blocks[k].cwiseAbs()).norm();
     const double margin = forming + 16.0 * n * eps * Z.blocks[k].norm();
     EXPECT_GT(eig.eigenvalues().minCoeff(), margin) << name << " block " << k;
   }
-  const double upper = problem->c.dot(sol.y);
+  const double upper = problem->c.dot(y);
   EXPECT_LT(upper, below) << name << ": c'y = " << upper;
   EXPECT_GT(upper, above) << name;
+  // The reported bound is the witness's objective plus its rounding allowance.
+  EXPECT_GE(sol.cert.safe_upper_bound, upper) << name;
+  EXPECT_LE(sol.cert.safe_upper_bound, upper + 1e-12 * (1.0 + std::abs(upper))) << name;
 }
 
 // Restarts (docs/sdp.md, Method) happen only after a numerical_error, say so in the message and
@@ -263,6 +281,14 @@ TEST(SdplibHinf, RestartsOnlyAfterNumericalErrorAndSaySo) {
 
 TEST(SdplibHinf, Hinf5PublishedValueIsAboveAFeasiblePoint) {
   ExpectFeasiblePointBelow("hinf5", 362.5, 362.0);
+}
+
+TEST(SdplibHinf, Hinf13PublishedValueIsAboveAFeasiblePoint) {
+  ExpectFeasiblePointBelow("hinf13", 45.5, 42.0);
+}
+
+TEST(SdplibHinf, Hinf15PublishedValueIsAboveAFeasiblePoint) {
+  ExpectFeasiblePointBelow("hinf15", 24.5, 23.0);
 }
 
 }  // namespace

@@ -60,6 +60,9 @@ struct IpmState {
   int ld_schur_state = 0;     // long double Schur factor for this iterate: 0 none, 1 ok, -1 failed
   // Conjugate-gradient refinement of dy against the exact Schur operator.
   Eigen::VectorXd pcg_r, pcg_z, pcg_p, pcg_q, pcg_x;
+  // Some block takes the factored Schur path: applying the operator costs dense products
+  // there, so the refinement runs only for misses above ld_floor (see SolveNewton).
+  bool costly_operator = false;
   BlockMatrix op_in, op_out;
   double rho = 1.0;
   std::vector<int> zero_offset;   // per block: first row in the stacked zero rows, or -1

@@ -154,6 +154,8 @@ void IpmState::Allocate(const CompiledProblem& cp) {
   ld_schur.assign(ld_refine ? static_cast<size_t>(m) * m : 0, 0.0L);
   ld_diag.assign(m, 0.0L);
   pcg_r = pcg_z = pcg_p = pcg_q = pcg_x = Eigen::VectorXd::Zero(m);
+  costly_operator = false;
+  for (const auto& b : cp.blocks) costly_operator = costly_operator || b.factored_schur;
 }
 
 namespace {
@@ -795,9 +797,16 @@ void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, Bl
   // (which needs ||I - M^-1 Op|| < 1) diverges.  With Zero blocks: two rounds of plain refinement.
   const double target = s->rb.norm();
   const double tol = 1e-12 * std::max(1.0, target);
+  // With dense coefficients one operator application costs dense products in every block, and
+  // rand22d's late iterates refined misses of 1e-10..1e-9 (against an ld_floor of 3.5e-8) at
+  // 1-2 CG steps each, 9% of its solve.  A miss below ld_floor cannot keep the solve from its
+  // tolerances (see ld_floor), so those blocks refine only above it.  Elsewhere the refinement
+  // is cheap and stays as it was: the ill-posed SDPLIB solves (control5, hinf) end differently
+  // when any of it is skipped.
+  const double refine_above = s->costly_operator ? std::max(tol, s->ld_floor) : tol;
   ApplyForward(cp, *dX, &s->tmp_m);
   s->tmp_m -= s->rb;
-  if (s->tmp_m.norm() > tol) {
+  if (s->tmp_m.norm() > refine_above) {
     if (s->Bz.cols() == 0) {
       // Solve Op(x) = A(dX) - rb; then dy += x.
       s->pcg_r = s->tmp_m;

@@ -398,9 +398,11 @@ Solution Solver::Impl::Run(const Strategy& strategy, double time_limit_s) {
     sol.y = ToFullVariables(s.y);
     sol.X = s.X;
     sol.Z = s.Z;
-    // The lowest iterate only after a stall (a solve that met the full tolerances, or that a
-    // limit stopped, ends at its best point), and only when it is lower by more than the gap
-    // tolerance: nothing else is worth its eigenvalues.
+    // The lowest iterate only after a stall (numerical_error, or almost_solved: the fallback to
+    // the best-merit iterate once the loop stopped improving), where the returned point can lie
+    // far above it (hinf13: 45.57 against 44.86), and only when it is lower by more than the gap
+    // tolerance.  Not after a limit: the certificate of a solve stopped at max_iter costs the
+    // same at every limit, which the allocation test relies on.
     const double obj = cp.c.dot(s.y);
     const bool stalled = status == Status::NumericalError || status == Status::AlmostSolved;
     const bool lower =
@@ -468,7 +470,6 @@ std::string Restarts(int k) { return std::to_string(k) + (k == 1 ? " restart" : 
 
 Solution Solver::Impl::RunWithRestarts() {
   const auto start = Clock::now();
-  lowest_y.resize(cp.m);  // sized here: the copies in the loop then allocate nothing
   lowest_obj = std::numeric_limits<double>::infinity();
   Solution first = Run(kStrategies[0], settings.time_limit_s);
   if (first.status != Status::NumericalError) return first;
@@ -556,6 +557,7 @@ void Solver::Impl::Prepare() {
   cp = internal::Compile(presolved ? reduced : *problem);
   s.Allocate(cp);
   recent_y = Eigen::MatrixXd::Zero(cp.m, kRecentIterates);
+  lowest_y = Eigen::VectorXd::Zero(cp.m);  // sized here: the copies in the loop allocate nothing
   neg_a0 = s.T;  // block shapes; s.y is zero after Allocate()
   internal::ApplyAdjoint(cp, s.y, &neg_a0);
 }

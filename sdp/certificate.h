@@ -22,10 +22,12 @@ namespace certigeo::sdp {
 /// boundary within that error, so `upper_candidates` (optional, tried in order) may list
 /// other points, typically the solver's last iterates, which are further inside: the first
 /// that clears the test gives the upper bound and is stored as Certificate::upper_bound_y.
-/// `lower_candidate` (optional) is one more point whose c'y is below y's, typically the
-/// lowest-objective iterate with Z(y) near K that the solver saw (a stalled solve ends at a
-/// worse point than one it passed): it replaces the bound when it clears the same test with a
-/// lower value.  Every candidate is checked from the data alone, like y.
+/// `lower_candidate` (optional) is one more point, typically the lowest-objective iterate with
+/// Z(y) near K that the solver saw (a stalled solve ends at a worse point than one it passed).
+/// It is tried when its c'y is below the bound proven so far; when it fails the test and a
+/// witness exists, the blends (1 - w) candidate + w witness, w = 0.01, 0.03, 0.1, 0.3, are
+/// tried in turn, and the first that clears the test replaces the bound
+/// (Certificate::upper_bound_blend = w).  Every candidate is checked from the data alone, like y.
 Certificate ComputeCertificate(const ConicProblem& problem, const Eigen::VectorXd& y,
                                const BlockMatrix& X, double y_bound,
                                const std::vector<Eigen::VectorXd>* upper_candidates = nullptr,

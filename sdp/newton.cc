@@ -800,9 +800,9 @@ void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, Bl
   // With dense coefficients one operator application costs dense products in every block, and
   // rand22d's late iterates refined misses of 1e-10..1e-9 (against an ld_floor of 3.5e-8) at
   // 1-2 CG steps each, 9% of its solve.  A miss below ld_floor cannot keep the solve from its
-  // tolerances (see ld_floor), so those blocks refine only above it.  Elsewhere the refinement
-  // is cheap and stays as it was: the ill-posed SDPLIB solves (control5, hinf) end differently
-  // when any of it is skipped.
+  // tolerances (see ld_floor), so when any block is factored the whole direction is refined
+  // only above it.  Without such blocks the refinement is cheap and stays as it was: the
+  // ill-posed SDPLIB solves (control5, hinf) end differently when any of it is skipped.
   const double refine_above = s->costly_operator ? std::max(tol, s->ld_floor) : tol;
   ApplyForward(cp, *dX, &s->tmp_m);
   s->tmp_m -= s->rb;

@@ -51,8 +51,9 @@ struct Certificate {
   /// An upper bound on (P): c'y' + rounding for a y' whose Z(y') is proven in K against the
   /// eigensolver's and the formation's rounding error (Zero blocks: to 1e-12 relative, which
   /// floating point cannot prove); y' is the returned y, or one of the solver's last iterates
-  /// when that sits on the boundary within rounding, or the lowest-objective iterate near K
-  /// when that one certifies a lower value (a stalled solve); see upper_bound_y.  Else +infinity.
+  /// when that sits on the boundary within rounding, or after a stall the lowest-objective
+  /// iterate near K of any run (possibly blended with one of the former, see
+  /// upper_bound_blend) when that certifies a lower value.  Else +infinity.
   double safe_upper_bound = 0.0;
   /// The y' that proves safe_upper_bound (empty when the bound is +infinity).
   Eigen::VectorXd upper_bound_y;

@@ -400,13 +400,11 @@ Solution Solver::Impl::Run(const Strategy& strategy, double time_limit_s) {
     sol.Z = s.Z;
     // The lowest iterate only after a stall (numerical_error, or almost_solved: the fallback to
     // the best-merit iterate once the loop stopped improving), where the returned point can lie
-    // far above it (hinf13: 45.57 against 44.86), and only when it is lower by more than the gap
-    // tolerance.  Not after a limit: the certificate of a solve stopped at max_iter costs the
-    // same at every limit, which the allocation test relies on.
-    const double obj = cp.c.dot(s.y);
+    // far above it (hinf13: 45.57 against 44.86); the certificate tries it only below the bound
+    // it proved otherwise.  Not after a limit: the certificate of a solve stopped at max_iter
+    // then costs the same at every limit, which the allocation test relies on.
     const bool stalled = status == Status::NumericalError || status == Status::AlmostSolved;
-    const bool lower =
-        stalled && lowest_obj < obj - settings.tol_gap_rel * (1.0 + std::abs(obj));
+    const bool lower = stalled && lowest_obj < cp.c.dot(s.y);
     sol.cert = ComputeCertificate(*problem, sol.y, sol.X, settings.y_bound, &upper_candidates,
                                   lower ? &lowest_full : nullptr);
   };
@@ -466,6 +464,17 @@ Solution Solver::Impl::Run(const Strategy& strategy, double time_limit_s) {
 
 namespace {
 std::string Restarts(int k) { return std::to_string(k) + (k == 1 ? " restart" : " restarts"); }
+
+// Every run's safe upper bound is proven by its own witness, so the lower of two runs' bounds
+// holds for the solve.  Not into an infeasibility answer: after a primal ray there is no upper
+// bound, after a dual ray the optimum is -infinity.
+void KeepLowerUpperBound(const Certificate& from, Solution* to) {
+  if (to->status == Status::PrimalInfeasible || to->status == Status::DualInfeasible) return;
+  if (!(from.safe_upper_bound < to->cert.safe_upper_bound)) return;
+  to->cert.safe_upper_bound = from.safe_upper_bound;
+  to->cert.upper_bound_y = from.upper_bound_y;
+  to->cert.upper_bound_blend = from.upper_bound_blend;
+}
 }  // namespace
 
 Solution Solver::Impl::RunWithRestarts() {
@@ -485,14 +494,10 @@ Solution Solver::Impl::RunWithRestarts() {
     iterations += sol.iterations;
     restarts = k;
     if (sol.status == Status::NumericalError) {
-      // Every run's safe upper bound is proven by its own witness: keep the lowest.
-      if (sol.cert.safe_upper_bound < first.cert.safe_upper_bound) {
-        first.cert.safe_upper_bound = sol.cert.safe_upper_bound;
-        first.cert.upper_bound_y = sol.cert.upper_bound_y;
-        first.cert.upper_bound_blend = sol.cert.upper_bound_blend;
-      }
+      KeepLowerUpperBound(sol.cert, &first);  // first holds the lowest bound of the runs so far
       continue;
     }
+    KeepLowerUpperBound(first.cert, &sol);
     sol.iterations = iterations;
     sol.restarts = restarts;
     sol.time.solve_s = Seconds(start);

@@ -87,8 +87,9 @@ TEST(CliSdp, RunsWithTheBetterBlasKernelsWhenOpenBlasFellBack) {
 }
 
 // A stalled solve claims nothing (exit 1, numerical_error) yet still proves an upper bound:
-// hinf15's lowest-objective iterate, blended with another witness, is LMI-feasible at ~24.45,
-// below the range [24.5, 25.5) that SDPLIB's 2.5e+01 allows (sdplib_test.cc re-checks it).
+// hinf15's lowest-objective iterate, blended with 1% of another witness, is LMI-feasible at
+// ~24.45, below the range [24.5, 25.5) that SDPLIB's 2.5e+01 allows (sdplib_test.cc re-checks
+// it).  Which witness proves it depends on round-off; that one does is what is checked.
 TEST(CliSdp, StalledSolveReportsItsBestProvenUpperBound) {
   const fs::path file = fs::path(CERTIGEO_SHARED_DATA_DIR) / "sdplib" / "hinf15.dat-s";
   if (!fs::exists(file)) GTEST_SKIP() << "SDPLIB data not found at " << file;
@@ -100,7 +101,8 @@ TEST(CliSdp, StalledSolveReportsItsBestProvenUpperBound) {
   ASSERT_TRUE(j["safe_upper_bound"].is_number());
   EXPECT_LT(j["safe_upper_bound"].get<double>(), 24.5);
   EXPECT_LT(j["safe_upper_bound"].get<double>(), j["primal_objective"].get<double>());
-  EXPECT_EQ(j["safe_upper_bound_witness"], "blended_iterate");
+  const std::string witness = j["safe_upper_bound_witness"].get<std::string>();
+  EXPECT_TRUE(witness == "blended_iterate" || witness == "earlier_iterate") << witness;
 }
 
 TEST(CliSdp, InfeasibleProblemsAreCertifiedAnswers) {

@@ -180,18 +180,16 @@ TEST(Certificate, UpperBoundWitnessReproducesItsBound) {
   EXPECT_EQ(again.safe_upper_bound, sol.cert.safe_upper_bound);
 }
 
-// Z(y) = (y - 1, -y) >= 0 asks for y >= 1 and y <= 0: infeasible.  The ray X = (1, 1) has
-// A(X) = 0 and <A0, X> = 1 > 0, so it proves that no y in any box is feasible.
 // The lowest-objective candidate of a stalled solve (ComputeCertificate's lower_candidate) on
 // min y s.t. y - 1 >= 0, with the returned y = 2 certified (bound ~2).
-Certificate WithLowerCandidate(double candidate) {
+Certificate WithLowerCandidate(double candidate, double returned_y = 2.0) {
   const ConicProblem p = OneByOneProblem();
-  const Eigen::VectorXd y = Eigen::VectorXd::Constant(1, 2.0);
+  const Eigen::VectorXd y = Eigen::VectorXd::Constant(1, returned_y);
   const Eigen::VectorXd lower = Eigen::VectorXd::Constant(1, candidate);
   return ComputeCertificate(p, y, BlockMatrix::Zeros(p.cones), 0.0, nullptr, &lower);
 }
 
-TEST(Certificate, LowerCandidateInsideKGivesTheLowerBound) {
+TEST(Certificate, LowerCandidateInsideKLowersTheUpperBound) {
   const Certificate cert = WithLowerCandidate(1.5);
   EXPECT_GT(cert.safe_upper_bound, 1.5);
   EXPECT_LE(cert.safe_upper_bound, 1.5 + 1e-14);
@@ -211,6 +209,35 @@ TEST(Certificate, LowerCandidateOnTheBoundaryIsBlendedWithTheWitness) {
   EXPECT_LE(cert.safe_upper_bound, 1.01 + 1e-14);
 }
 
+TEST(Certificate, LowerCandidateWithoutAWitnessIsTriedAloneAndBlendsNeedOne) {
+  // min y1 s.t. Z(y) = diag(y1 - 1, y2) >= 0.  The returned y = (2, -1) is outside K, so there
+  // is no witness to blend with.
+  ConicProblem p;
+  p.cones = {{ConeKind::PSD, 1}, {ConeKind::PSD, 1}};
+  p.c = Eigen::Vector2d(1.0, 0.0);
+  p.A.resize(2);
+  p.A[0].Add(0, 0, 0, 1.0);
+  p.A[1].Add(1, 0, 0, 1.0);
+  p.A0.Add(0, 0, 0, 1.0);
+  p.Normalize();
+  const Eigen::VectorXd y = Eigen::Vector2d(2.0, -1.0);
+  const BlockMatrix X = BlockMatrix::Zeros(p.cones);
+  ASSERT_EQ(ComputeCertificate(p, y, X, 0.0).safe_upper_bound, kInf);
+  // A candidate inside K gives the bound by itself.
+  const Eigen::VectorXd inside = Eigen::Vector2d(1.5, 1.0);
+  const Certificate a = ComputeCertificate(p, y, X, 0.0, nullptr, &inside);
+  EXPECT_GT(a.safe_upper_bound, 1.5);
+  EXPECT_LE(a.safe_upper_bound, 1.5 + 1e-14);
+  EXPECT_EQ(a.upper_bound_y, inside);
+  EXPECT_EQ(a.upper_bound_blend, 0.0);
+  // One on the boundary (Z = diag(0, 1)) proves nothing, and without a witness no blend is
+  // formed: no bound.
+  const Eigen::VectorXd boundary = Eigen::Vector2d(1.0, 1.0);
+  const Certificate b = ComputeCertificate(p, y, X, 0.0, nullptr, &boundary);
+  EXPECT_EQ(b.safe_upper_bound, kInf);
+  EXPECT_EQ(b.upper_bound_y.size(), 0);
+}
+
 TEST(Certificate, LowerCandidateOutsideKOrHigherChangesNothing) {
   // y = 0.5 (Z = -0.5): every blend up to 30% of the witness is still outside K.
   for (const double candidate : {0.5, 3.0}) {
@@ -222,6 +249,8 @@ TEST(Certificate, LowerCandidateOutsideKOrHigherChangesNothing) {
   }
 }
 
+// Z(y) = (y - 1, -y) >= 0 asks for y >= 1 and y <= 0: infeasible.  The ray X = (1, 1) has
+// A(X) = 0 and <A0, X> = 1 > 0, so it proves that no y in any box is feasible.
 TEST(Certificate, InfeasibilityIsProvenWithinTheBox) {
   ConicProblem p = IntervalProblem(0.0);
   p.Normalize();

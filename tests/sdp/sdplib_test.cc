@@ -200,9 +200,9 @@ TEST(SdplibInfeasible, ReportedWithCertificate) {
 //   hinf13: c'y ~ 44.86, while 4.6e+01 puts it in [45.5, 46.5);
 //   hinf15: c'y ~ 24.45, while 2.5e+01 puts it in [24.5, 25.5).
 // The witness is the lowest-objective iterate the runs passed (blended with 1% of another
-// witness for hinf15); hinf13 and hinf15 end in numerical_error, hinf5 almost_solved.  The check fails if the solver stops returning such a point.  (hinf12 cannot
-// be checked this way: its |y| grows past 1e10 and the round-off bound exceeds Z's smallest
-// eigenvalue.)
+// witness for hinf15); hinf13 and hinf15 end in numerical_error, hinf5 almost_solved.  The
+// check fails if the solver stops returning such a point.  (hinf12 cannot be checked this way:
+// its |y| grows past 1e10 and the round-off bound exceeds Z's smallest eigenvalue.)
 void ExpectFeasiblePointBelow(const std::string& name, double below, double above) {
   const fs::path file = kDir / (name + ".dat-s");
   if (!fs::exists(file)) GTEST_SKIP() << "SDPLIB data not found at " << file;
@@ -237,7 +237,8 @@ void ExpectFeasiblePointBelow(const std::string& name, double below, double abov
     ASSERT_EQ(problem->cones[k].kind, ConeKind::PSD);
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Z.blocks[k], Eigen::EigenvaluesOnly);
     const double n = static_cast<double>(Z.blocks[k].rows());
-    const double forming = t * eps / (1.0 - t * eps) * (size.blocks[k] + F0.blocks[k].cwiseAbs()).norm();
+    const Eigen::MatrixXd scale = size.blocks[k] + F0.blocks[k].cwiseAbs();
+    const double forming = t * eps / (1.0 - t * eps) * scale.norm();
     const double margin = forming + 16.0 * n * eps * Z.blocks[k].norm();
     EXPECT_GT(eig.eigenvalues().minCoeff(), margin) << name << " block " << k;
   }

@@ -5,6 +5,9 @@
 #include <string>
 
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "sdp/blas.h"
 #include "tools/commands.h"
@@ -26,10 +29,25 @@ void ReexecWithBetterBlasKernels(char** argv) {
   unsetenv("OPENBLAS_CORETYPE");  // exec failed: carry on with the kernels loaded
 }
 
+// glibc hands the top of the heap back to the system once more than M_TRIM_THRESHOLD is free
+// there (128 KiB, raised only as large blocks come and go) and serves large requests by fresh
+// mappings.  This program solves thousands of SDPs in a row (a branch and bound, `bench`), each
+// one-shot solve allocating and freeing its workspace: with the defaults, whether those pages
+// were faulted in anew on every solve depended on where older allocations happened to sit (in
+// `bench sdp`, rand22d took 152 minor faults and 3.0 ms per solve, against none and 2.55 ms in
+// a stand-alone loop).  Keep up to 64 MiB free and serve requests below 32 MiB from the heap.
+void KeepFreedMemoryForReuse() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 64 * 1024 * 1024);
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   ReexecWithBetterBlasKernels(argv);
+  KeepFreedMemoryForReuse();
   CLI::App app{"certigeo: robust geometric vision solved to a certified global optimum"};
   app.require_subcommand(1);
   app.fallthrough();  // the global options below may also follow the subcommand

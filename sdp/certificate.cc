@@ -341,8 +341,7 @@ Certificate ComputeCertificate(const ConicProblem& p, const Eigen::VectorXd& y,
       }
     }
   }
-  if (lower_candidate && lower_candidate->size() == y.size() &&
-      p.c.dot(*lower_candidate) < cert.safe_upper_bound) {
+  if (lower_candidate && lower_candidate->size() == y.size()) {
     // Z is affine in y: blending the candidate with a certified witness y_w moves Z towards
     // Z(y_w), which clears the test, at a cost in c'y linear in the weight.  The candidate of a
     // stalled solve often sits within rounding of the boundary (SDPLIB hinf15: smallest
@@ -353,7 +352,7 @@ Certificate ComputeCertificate(const ConicProblem& p, const Eigen::VectorXd& y,
       const Eigen::VectorXd yc = w == 0.0 ? *lower_candidate
                                           : ((1.0 - w) * *lower_candidate +
                                              w * cert.upper_bound_y).eval();
-      if (!(p.c.dot(yc) < cert.safe_upper_bound)) break;
+      if (!(p.c.dot(yc) < cert.safe_upper_bound)) break;  // c'y rises with w
       double bound = kInf;
       if (CertifiedUpperBound(p, yc, a0_norm, &bound)) {
         if (bound < cert.safe_upper_bound) {

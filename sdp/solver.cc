@@ -393,7 +393,6 @@ Solution Solver::Impl::Run(const Strategy& strategy, double time_limit_s) {
                    " dependent constraints removed)";
   }
   const std::vector<Eigen::VectorXd> upper_candidates = RecentYNewestFirst();
-  const Eigen::VectorXd lowest_full = ToFullVariables(lowest_y);
   auto export_point = [&] {
     sol.y = ToFullVariables(s.y);
     sol.X = s.X;
@@ -405,6 +404,7 @@ Solution Solver::Impl::Run(const Strategy& strategy, double time_limit_s) {
     // then costs the same at every limit, which the allocation test relies on.
     const bool stalled = status == Status::NumericalError || status == Status::AlmostSolved;
     const bool lower = stalled && lowest_obj < cp.c.dot(s.y);
+    const Eigen::VectorXd lowest_full = lower ? ToFullVariables(lowest_y) : Eigen::VectorXd();
     sol.cert = ComputeCertificate(*problem, sol.y, sol.X, settings.y_bound, &upper_candidates,
                                   lower ? &lowest_full : nullptr);
   };

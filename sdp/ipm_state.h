@@ -8,6 +8,7 @@
 
 #include "sdp/compiled_problem.h"
 #include "sdp/cones.h"
+#include "sdp/lanczos.h"
 
 namespace certigeo::sdp::internal {
 
@@ -26,6 +27,7 @@ struct BlockScaling {
   Eigen::MatrixXd work1, work2, work3;      // scratch
   SmallEigWorkspace small_eig;                          // step lengths, small blocks
   EigWorkspace eigws;                                   // step lengths, large blocks (LAPACK)
+  LanczosWorkspace lanczos;                             // step lengths, order >= kLanczosMinDim
   double step_lo_x = 0.0, step_lo_z = 0.0;  // MaxSteps: lower bounds of the block's steps
   Eigen::MatrixXd sub, tmp;                 // Schur scratch for vector cones
   Eigen::MatrixXd schur_u, schur_b, schur_s;  // PSD, factored_schur: AddPsdSchurFactored scratch
@@ -60,8 +62,9 @@ struct IpmState {
   int ld_schur_state = 0;     // long double Schur factor for this iterate: 0 none, 1 ok, -1 failed
   // Conjugate-gradient refinement of dy against the exact Schur operator.
   Eigen::VectorXd pcg_r, pcg_z, pcg_p, pcg_q, pcg_x;
-  // Some block takes the factored Schur path: applying the operator costs dense products
-  // there, so the refinement runs only for misses above ld_floor (see SolveNewton).
+  // Some block takes the factored Schur path or is of order >= kLanczosMinDim: applying the
+  // operator costs dense products there, so the refinement runs only for misses above
+  // ld_floor (see SolveNewton).
   bool costly_operator = false;
   BlockMatrix op_in, op_out;
   double rho = 1.0;
@@ -85,7 +88,9 @@ void FormComplementarityRhs(const CompiledProblem& cp, IpmState* s, double sigma
 /// Largest steps keeping X + a dX and Z + a dZ in the cones (capped at 1e30).  With cap > 0 a
 /// PSD block whose X + cap dX (Z + cap dZ) has a Cholesky factor counts as allowing `cap`
 /// without its eigenvalue being computed: callers that use min(1, gamma * step) only need to
-/// know that the step is at least 1 / gamma.
+/// know that the step is at least 1 / gamma.  Blocks of order >= kLanczosMinDim take their
+/// step from a verified Lanczos estimate (lanczos.h: never short, at most 0.1% long, for steps
+/// up to 1) and from the exact eigenvalue only when that fails.
 void MaxSteps(const CompiledProblem& cp, IpmState* s, const BlockMatrix& dX, const BlockMatrix& dZ,
               double cap, double* alpha_x, double* alpha_z);
 

@@ -10,6 +10,7 @@
 
 #include "sdp/dense_la.h"
 #include "sdp/ipm_state.h"
+#include "sdp/lanczos.h"
 #include "sdp/schur.h"
 
 namespace certigeo::sdp::internal {
@@ -99,6 +100,7 @@ void IpmState::Allocate(const CompiledProblem& cp) {
         sc.work1 = sc.work2 = sc.work3 = Eigen::MatrixXd::Zero(n, n);
         if (n >= kEigMinDim) {
           sc.eigws.Allocate(n);
+          if (n >= kLanczosMinDim) sc.lanczos.Allocate(n);
         } else {
           sc.small_eig.Allocate(n);
         }
@@ -155,7 +157,10 @@ void IpmState::Allocate(const CompiledProblem& cp) {
   ld_diag.assign(m, 0.0L);
   pcg_r = pcg_z = pcg_p = pcg_q = pcg_x = Eigen::VectorXd::Zero(m);
   costly_operator = false;
-  for (const auto& b : cp.blocks) costly_operator = costly_operator || b.factored_schur;
+  for (const auto& b : cp.blocks) {
+    costly_operator = costly_operator || b.factored_schur ||
+                      (b.cone.kind == ConeKind::PSD && b.cone.dim >= kLanczosMinDim);
+  }
 }
 
 namespace {
@@ -799,10 +804,13 @@ void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, Bl
   const double tol = 1e-12 * std::max(1.0, target);
   // With dense coefficients one operator application costs dense products in every block, and
   // rand22d's late iterates refined misses of 1e-10..1e-9 (against an ld_floor of 3.5e-8) at
-  // 1-2 CG steps each, 9% of its solve.  A miss below ld_floor cannot keep the solve from its
-  // tolerances (see ld_floor), so when any block is factored the whole direction is refined
-  // only above it.  Without such blocks the refinement is cheap and stays as it was: the
-  // ill-posed SDPLIB solves (control5, hinf) end differently when any of it is skipped.
+  // 1-2 CG steps each, 9% of its solve.  Blocks of order >= kLanczosMinDim pay two n^3 products
+  // per application whatever the coefficients (mcp500: misses of 2-4e-12 against a tol of
+  // 1e-12 and an ld_floor of 2.3e-8, refined in 6 of 28 directions).  A miss below ld_floor
+  // cannot keep the solve from its tolerances (see ld_floor), so when any block is that costly
+  // the whole direction is refined only above it.  Without such blocks the refinement is cheap
+  // and stays as it was: the ill-posed SDPLIB solves (control5, hinf) end differently when any
+  // of it is skipped.
   const double refine_above = s->costly_operator ? std::max(tol, s->ld_floor) : tol;
   ApplyForward(cp, *dX, &s->tmp_m);
   s->tmp_m -= s->rb;
@@ -931,14 +939,17 @@ void MaxSteps(const CompiledProblem& cp, IpmState* s, const BlockMatrix& dX, con
         if (x_cap) ax = std::min(ax, cap);
         if (z_cap) az = std::min(az, cap);
         if (block.cone.dim >= kEigMinDim) {
-          if (!x_cap) {
-            ax = std::min(ax, MaxStepPsd(sc.LX, dX.blocks[k], &sc.work1, &sc.small_eig.eig,
-                                         &sc.eigws));
-          }
-          if (!z_cap) {
-            az = std::min(az, MaxStepPsd(sc.LZ, dZ.blocks[k], &sc.work1, &sc.small_eig.eig,
-                                         &sc.eigws));
-          }
+          // From a verified Lanczos estimate (lanczos.h), else from the exact eigenvalue.
+          auto large_step = [&](const Eigen::MatrixXd& V, const Eigen::MatrixXd& L,
+                                const Eigen::MatrixXd& D) {
+            double a = 0.0;
+            if (block.cone.dim >= kLanczosMinDim && VerifiedStepLanczos(V, L, D, &sc.lanczos, &a)) {
+              return a;
+            }
+            return MaxStepPsd(L, D, &sc.work1, &sc.small_eig.eig, &sc.eigws);
+          };
+          if (!x_cap) ax = std::min(ax, large_step(s->X.blocks[k], sc.LX, dX.blocks[k]));
+          if (!z_cap) az = std::min(az, large_step(s->Z.blocks[k], sc.LZ, dZ.blocks[k]));
         } else if (block.cone.dim > 0) {
           any_small = true;
           double lo = 0.0, hi = 0.0;

@@ -84,6 +84,10 @@ ConicProblem FeasibleProblem(std::mt19937_64& rng, int n, int m, double density)
 long MallocsInSolve(const ConicProblem& p, int max_iter, int* iterations) {
   Settings settings;
   settings.max_iter = max_iter;
+  // Both runs end at the limit with the same status: a run that met the reduced tier would
+  // end as almost_solved, with another message to allocate (seen with n = 104..120).
+  settings.tol_gap_rel = settings.tol_feas = 1e-200;
+  settings.reduced_tol_gap_rel = settings.reduced_tol_feas = 1e-200;
   Solver solver;
   std::string why;
   EXPECT_TRUE(solver.Setup(p, settings, &why)) << why;
@@ -99,11 +103,11 @@ TEST(Allocation, NoneInsideTheIterationLoop) {
   if (!CERTIGEO_COUNT_MALLOC) GTEST_SKIP() << "malloc is AddressSanitizer's in this build";
   auto rng = TestRng();
   // Sparse and dense coefficients (the per-entry and the factored Schur paths), block orders
-  // on both sides of 20 and 40 (Eigen, BLAS and LAPACK kernels).
+  // on both sides of 20, 40 and 100 (Eigen, BLAS and LAPACK kernels, Lanczos step lengths).
   const struct {
     int n, m;
     double density;
-  } cases[] = {{12, 30, 0.1}, {22, 43, 0.02}, {22, 43, 1.0}, {44, 40, 0.05}};
+  } cases[] = {{12, 30, 0.1}, {22, 43, 0.02}, {22, 43, 1.0}, {44, 40, 0.05}, {120, 40, 0.02}};
   for (const auto& c : cases) {
     const ConicProblem p = FeasibleProblem(rng, c.n, c.m, c.density);
     int it_short = 0, it_long = 0;

@@ -11,6 +11,7 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
+#include "sdp/dense_la.h"
 #include "sdp/svec.h"
 
 namespace certigeo::sdp {
@@ -21,6 +22,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 // Multiple of n eps |X|_F accepted below zero for the smallest eigenvalue of a block of X.
 constexpr double kEigRoundoffFactor = 16.0;
+// PSD blocks from this order take their eigenvalues from LAPACK's dsyev.
+constexpr int kLapackCertificateDim = 100;
 
 // The eigensolver's error on a PSD block B: kEigRoundoffFactor n eps ||B||_F.
 double PsdEigRoundoff(const Cone& cone, const Eigen::MatrixXd& B) {
@@ -49,8 +52,13 @@ void BlockCone(const Cone& cone, const Eigen::MatrixXd& B, bool is_x, double* mi
                double* dist) {
   switch (cone.kind) {
     case ConeKind::PSD: {
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(B, Eigen::EigenvaluesOnly);
-      const Eigen::VectorXd ev = es.eigenvalues();
+      // LAPACK for large blocks (on mcp500 Eigen's unblocked tridiagonalization was 12% of the
+      // solve); Eigen below, and if LAPACK fails.  The same algorithm and backward error.
+      Eigen::VectorXd ev;
+      if (B.rows() < kLapackCertificateDim || !internal::SymmetricEigenvalues(B, &ev)) {
+        ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(B, Eigen::EigenvaluesOnly)
+                 .eigenvalues();
+      }
       *min_eig = ev.size() ? ev.minCoeff() : 0.0;
       *dist = ev.cwiseMin(0.0).norm();
       break;

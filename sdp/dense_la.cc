@@ -29,6 +29,8 @@ void dtrtri_(const char* uplo, const char* diag, const int* n, double* a, const 
 void dpotri_(const char* uplo, const int* n, double* a, const int* lda, int* info);
 void dsygst_(const int* itype, const char* uplo, const int* n, double* a, const int* lda,
              const double* b, const int* ldb, int* info);
+void dsyev_(const char* jobz, const char* uplo, const int* n, double* a, const int* lda, double* w,
+            double* work, const int* lwork, int* info);
 void dsyevr_(const char* jobz, const char* range, const char* uplo, const int* n, double* a,
              const int* lda, const double* vl, const double* vu, const int* il, const int* iu,
              const double* abstol, int* m, double* w, double* z, const int* ldz, int* isuppz,
@@ -125,6 +127,22 @@ bool InvertLowerTriangular(const Eigen::MatrixXd& L, Eigen::MatrixXd* Linv) {
   if (n == 0) return true;
   int info = 0;
   dtrtri_("L", "N", &n, Linv->data(), &n, &info);
+  return info == 0;
+}
+
+bool SymmetricEigenvalues(const Eigen::MatrixXd& A, Eigen::VectorXd* w) {
+  const int n = static_cast<int>(A.rows());
+  w->resize(n);
+  if (n == 0) return true;
+  Eigen::MatrixXd a = A;
+  const char jobz = 'N', uplo = 'L';
+  int info = 0, lwork = -1;
+  double query = 0.0;
+  dsyev_(&jobz, &uplo, &n, a.data(), &n, w->data(), &query, &lwork, &info);
+  if (info != 0) return false;
+  lwork = std::max(1, static_cast<int>(query));
+  std::vector<double> work(static_cast<size_t>(lwork));
+  dsyev_(&jobz, &uplo, &n, a.data(), &n, w->data(), work.data(), &lwork, &info);
   return info == 0;
 }
 

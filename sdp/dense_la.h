@@ -57,6 +57,12 @@ bool InverseFromCholeskyLower(const Eigen::MatrixXd& L, Eigen::MatrixXd* Zinv);
 /// stays zero in Linv.  False if L is singular.
 bool InvertLowerTriangular(const Eigen::MatrixXd& L, Eigen::MatrixXd* Linv);
 
+/// All eigenvalues of the symmetric A (lower triangle read), ascending, by LAPACK dsyev
+/// (Householder tridiagonalization + QR, the algorithm of Eigen's SelfAdjointEigenSolver, but
+/// blocked: 4x faster at order 500).  Allocates; for the certificate, not the iteration loop.
+/// False if LAPACK reports a failure.
+bool SymmetricEigenvalues(const Eigen::MatrixXd& A, Eigen::VectorXd* w);
+
 /// Workspace of SmallestEigenvalueCongruence, sized once for order n.
 struct EigWorkspace {
   int n = 0;

@@ -12,6 +12,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -157,6 +158,83 @@ std::vector<std::string> RequiredProblems() {
 INSTANTIATE_TEST_SUITE_P(Required, Sdplib, ::testing::ValuesIn(RequiredProblems()),
                          [](const ::testing::TestParamInfo<std::string>& param_info) {
                            std::string n = param_info.param;
+                           for (char& ch : n) {
+                             if (ch == '-') ch = '_';
+                           }
+                           return n;
+                         });
+
+// Beyond the required families: the max-cut, graph-partition and theta relaxations of orders
+// 500-2000 (mcp500, maxG, qpG, thetaG).  The first group runs by default (about 45 s on one
+// core); the long group (minutes each) runs with CERTIGEO_SDPLIB_LONG=1, i.e. through
+// scripts/sdplib_long.sh.  maxG55 and maxG60 (orders 5000 and 7000, hours and several GB) and
+// thetaG51 (a 6910 x 6910 Schur matrix) are not run.
+//
+// Two published values are wrong, and the test proves it instead of matching them: the
+// solver's safe lower bound lies above them.  Both are then held to CSDP 6.2.0's optimum
+// (coinor-csdp, run on the same file; both CSDP objectives agree to the digits printed):
+//   maxG51: published 4.003809e+03, CSDP 4.0062555e+03;
+//   qpG51:  published 1.181000e+03, CSDP 1.1818000e+04 (the table has lost a digit).
+struct LargeCase {
+  const char* name;
+  bool long_run;
+  const char* corrected;  // CSDP's optimum where the published value is wrong, else nullptr
+};
+
+std::ostream& operator<<(std::ostream& os, const LargeCase& c) { return os << c.name; }
+
+class SdplibLarge : public ::testing::TestWithParam<LargeCase> {};
+
+TEST_P(SdplibLarge, MatchesPublishedOrCorrectedOptimum) {
+  const LargeCase& c = GetParam();
+  if (c.long_run && !std::getenv("CERTIGEO_SDPLIB_LONG")) {
+    GTEST_SKIP() << c.name << " takes minutes: run scripts/sdplib_long.sh (CERTIGEO_SDPLIB_LONG=1)";
+  }
+  const fs::path file = kDir / (std::string(c.name) + ".dat-s");
+  if (!fs::exists(file)) GTEST_SKIP() << "SDPLIB data not found at " << file;
+  const auto table = ReadTable();
+  ASSERT_TRUE(table.count(c.name)) << "no published optimum for " << c.name;
+  const Published& pub = table.at(c.name);
+  const Published ref =
+      c.corrected ? Published{c.corrected, std::strtod(c.corrected, nullptr)} : pub;
+  SdpaError err;
+  const auto problem = ReadSdpa(file.string(), &err);
+  ASSERT_TRUE(problem) << err.message;
+  const Settings settings;
+  const Solution sol = Solve(*problem, settings);
+  ASSERT_TRUE(IsOptimal(sol.status)) << ToString(sol.status) << ": " << sol.message;
+  std::string why;
+  EXPECT_TRUE(VerifyCertificate(*problem, sol, settings, &why)) << why;
+  const double tol = std::max(1e-6, PrintedPrecision(ref));
+  const double scale = std::max(1.0, std::abs(ref.value));
+  EXPECT_LE(std::abs(sol.cert.primal_obj - ref.value) / scale, tol)
+      << "primal " << sol.cert.primal_obj << " vs " << ref.text;
+  EXPECT_LE(std::abs(sol.cert.dual_obj - ref.value) / scale, tol)
+      << "dual " << sol.cert.dual_obj << " vs " << ref.text;
+  ASSERT_TRUE(std::isfinite(sol.cert.safe_lower_bound)) << c.name;
+  EXPECT_LE(sol.cert.safe_lower_bound, ref.value + tol * scale);
+  if (c.corrected) {
+    // The minimum is at least the safe lower bound, which is above every value the printed
+    // one stands for: the table is wrong.
+    const double printed_top = pub.value + PrintedPrecision(pub) * std::abs(pub.value);
+    EXPECT_GT(sol.cert.safe_lower_bound, printed_top)
+        << c.name << ": published " << pub.text << " is not contradicted";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Large, SdplibLarge,
+                         ::testing::Values(LargeCase{"mcp500-1", false, nullptr},
+                                           LargeCase{"mcp500-2", false, nullptr},
+                                           LargeCase{"mcp500-3", false, nullptr},
+                                           LargeCase{"mcp500-4", false, nullptr},
+                                           LargeCase{"maxG11", false, nullptr},
+                                           LargeCase{"thetaG11", false, nullptr},
+                                           LargeCase{"maxG51", false, "4.0062555e+03"},
+                                           LargeCase{"qpG11", true, nullptr},
+                                           LargeCase{"maxG32", true, nullptr},
+                                           LargeCase{"qpG51", true, "1.1818000e+04"}),
+                         [](const ::testing::TestParamInfo<LargeCase>& param_info) {
+                           std::string n = param_info.param.name;
                            for (char& ch : n) {
                              if (ch == '-') ch = '_';
                            }

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The long SDPLIB problems, kept out of the default test run (scripts/test.sh): qpG11, maxG32
-# and qpG51, minutes each on one core.  Builds first (scripts/build.sh, set-up included); the
+# and qpG51, 40-130 s each on one core.  Builds first (scripts/build.sh, set-up included); the
 # data are read from ../shared/data/sdplib, and the tests skip with a message without them.
 set -euo pipefail
 cd "$(dirname "$0")/.."

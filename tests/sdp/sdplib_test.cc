@@ -165,10 +165,11 @@ INSTANTIATE_TEST_SUITE_P(Required, Sdplib, ::testing::ValuesIn(RequiredProblems(
                          });
 
 // Beyond the required families: the max-cut, graph-partition and theta relaxations of orders
-// 500-2000 (mcp500, maxG, qpG, thetaG).  The first group runs by default (about 45 s on one
-// core); the long group (minutes each) runs with CERTIGEO_SDPLIB_LONG=1, i.e. through
-// scripts/sdplib_long.sh.  maxG55 and maxG60 (orders 5000 and 7000, hours and several GB) and
-// thetaG51 (a 6910 x 6910 Schur matrix) are not run.
+// 500-2000 (mcp500, maxG, qpG, thetaG).  The first group runs by default (31 s on one core);
+// the long group (40-130 s each) runs with CERTIGEO_SDPLIB_LONG=1, i.e. through
+// scripts/sdplib_long.sh.  Not run: maxG55 and maxG60 (orders 5000 and 7000: every dense
+// product 2.5e11 flops and more, several GB) and thetaG51 (a dense 6910 x 6910 Schur matrix,
+// 0.4 GB, 1.1e11 flops per factorization).
 //
 // Two published values are wrong, and the test proves it instead of matching them: the
 // solver's safe lower bound lies above them.  Both are then held to CSDP 6.2.0's optimum

@@ -28,6 +28,14 @@ struct BlockScaling {
   SmallEigWorkspace small_eig;                          // step lengths, small blocks
   EigWorkspace eigws;                                   // step lengths, large blocks (LAPACK)
   LanczosWorkspace lanczos;                             // step lengths, order >= kLanczosMinDim
+  // PSD blocks of order >= kLanczosMinDim whose coefficients touch few entries: the offsets
+  // A(.) reads (sorted, unique), so H(Rz) and the corrector's G are formed only there, and the
+  // corrector's dX in one fused product (SolveNewton, RecoverDirection).
+  std::vector<int> pattern;
+  bool sparse_pattern = false;
+  bool g_fused = false;      // G holds only the pattern; dX = sigma_mu Zinv - X - sym((P + X dZ) Zinv)
+  double g_sigma_mu = 0.0;
+  Eigen::MatrixXd corr_pt;   // P' = (dXa dZa)' = dZa dXa of the corrector, when g_fused
   double step_lo_x = 0.0, step_lo_z = 0.0;  // MaxSteps: lower bounds of the block's steps
   Eigen::MatrixXd sub, tmp;                 // Schur scratch for vector cones
   Eigen::MatrixXd schur_u, schur_b, schur_s;  // PSD, factored_schur: AddPsdSchurFactored scratch

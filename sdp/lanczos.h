@@ -44,11 +44,12 @@ struct LanczosWorkspace {
 bool SmallestEigenvalueLanczos(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D,
                                double rel_tol, LanczosWorkspace* ws, double* lmin);
 
-/// The largest a with V + a D PSD (V = L L'), or infinity, proven to a factor: on true,
-/// a_true <= *step <= (1 + kVerifiedStepTol) a_true whenever a_true <= 1 + kVerifiedStepTol
-/// (larger a_true: only *step > 1 is proven, enough for callers that take min(1, gamma a)).
-/// The proof is a Cholesky factor of V + min(1, *step / (1 + kVerifiedStepTol)) D.  False when
-/// Lanczos does not converge or the proof fails: the caller computes the eigenvalue exactly.
+/// The largest a_true with V + a_true D PSD (V = L L'), or infinity, proven to a factor.  On
+/// true, *step >= a_true up to round-off (a Ritz value), and the Cholesky factor of
+/// V + min(1, *step / (1 + kVerifiedStepTol)) D proves *step <= (1 + kVerifiedStepTol) a_true
+/// when *step <= 1 + kVerifiedStepTol, and a_true > 1 otherwise: either way min(1, gamma *step)
+/// with gamma < 1 / (1 + kVerifiedStepTol) stays inside the cone.  False when Lanczos does not
+/// converge or the proof fails: the caller computes the eigenvalue exactly.
 bool VerifiedStepLanczos(const Eigen::MatrixXd& V, const Eigen::MatrixXd& L,
                          const Eigen::MatrixXd& D, LanczosWorkspace* ws, double* step);
 

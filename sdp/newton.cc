@@ -98,6 +98,17 @@ void IpmState::Allocate(const CompiledProblem& cp) {
         }
         sc.lxinv_valid = sc.lzinv_valid = false;
         sc.work1 = sc.work2 = sc.work3 = Eigen::MatrixXd::Zero(n, n);
+        sc.pattern.clear();
+        for (const auto& e : block.flat) sc.pattern.push_back(e.offset);
+        std::sort(sc.pattern.begin(), sc.pattern.end());
+        sc.pattern.erase(std::unique(sc.pattern.begin(), sc.pattern.end()), sc.pattern.end());
+        // Forming the pattern costs 4 n flops an entry against 2 n^3 for the product it saves,
+        // but in short dots that run ~15x slower than dgemm: theta4 (10% of the entries) lost
+        // 3%, mcp, maxG and thetaG (under 1%) gain 10-20%.
+        sc.sparse_pattern = n >= kLanczosMinDim && !block.factored_schur &&
+                            sc.pattern.size() * 32 <= static_cast<size_t>(n) * n;
+        sc.g_fused = false;
+        if (sc.sparse_pattern) sc.corr_pt = sc.work1;
         if (n >= kEigMinDim) {
           sc.eigws.Allocate(n);
           if (n >= kLanczosMinDim) sc.lanczos.Allocate(n);
@@ -224,6 +235,19 @@ void SymTripleProduct(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const 
     out->noalias() = (*work) * C;
   }
   SymmetrizeInPlace(out->data(), static_cast<int>(A.rows()));
+}
+
+// out(o) = sym(M Zinv)(o) at the offsets o = a + b n of `pattern` only, from Mt = M'
+// (row a of M is column a of Mt, so both dots run down contiguous columns).
+void SymProductAtPattern(const Eigen::MatrixXd& Mt, const Eigen::MatrixXd& Zinv,
+                         const std::vector<int>& pattern, Eigen::MatrixXd* out) {
+  const Eigen::Index n = Mt.rows();
+  double* od = out->data();
+  for (const int o : pattern) {
+    const Eigen::Index a = o % n, b = o / n;
+    const double ab = Mt.col(a).dot(Zinv.col(b));
+    od[o] = a == b ? ab : 0.5 * (ab + Mt.col(b).dot(Zinv.col(a)));
+  }
 }
 
 // Lower Cholesky factor of the lower triangle of A, n <= kSmallDim; strict upper part zeroed.
@@ -395,8 +419,19 @@ void FormComplementarityRhs(const CompiledProblem& cp, IpmState* s, double sigma
     Eigen::MatrixXd& G = s->G.blocks[k];
     switch (block.cone.kind) {
       case ConeKind::PSD:
+        sc.g_fused = false;
         if (!corrector) {
           G = -X;
+        } else if (sc.sparse_pattern) {
+          // G only where A(.) reads it; RecoverDirection forms dX from P' in one product.
+          Gemm(false, false, 1.0, s->dZ_aff.blocks[k], s->dX_aff.blocks[k], 0.0, &sc.corr_pt);
+          SymProductAtPattern(sc.corr_pt, sc.Zinv, sc.pattern, &G);
+          double* g = G.data();
+          const double* zi = sc.Zinv.data();
+          const double* x = X.data();
+          for (const int o : sc.pattern) g[o] = sigma_mu * zi[o] - g[o] - x[o];
+          sc.g_fused = true;
+          sc.g_sigma_mu = sigma_mu;
         } else {
           // G = sym((sigma mu I - dXa dZa) Z^-1) - X
           if (block.cone.dim <= kSmallDim) {
@@ -488,7 +523,22 @@ void RecoverDirection(const CompiledProblem& cp, IpmState* s, const Eigen::Vecto
       continue;
     }
     dZ->blocks[k] += s->Rz.blocks[k];
-    ApplyH(block, &s->scaling[k], s->X.blocks[k], dZ->blocks[k], &s->T.blocks[k]);
+    auto& sc = s->scaling[k];
+    if (block.cone.kind == ConeKind::PSD && sc.g_fused) {
+      // dX = G - sym(X dZ Zinv) with G = sigma_mu Zinv - sym(P Zinv) - X: one product with
+      // (P + X dZ) instead of one for P (FormComplementarityRhs) and one for X dZ.
+      Eigen::MatrixXd& R = sc.work3;
+      R = sc.corr_pt;                                                   // P'
+      Gemm(false, false, 1.0, dZ->blocks[k], s->X.blocks[k], 1.0, &R);  // (P + X dZ)'
+      Gemm(true, false, 1.0, R, sc.Zinv, 0.0, &s->T.blocks[k]);         // (P + X dZ) Zinv
+      Eigen::MatrixXd& T = s->T.blocks[k];
+      Eigen::MatrixXd& D = dX->blocks[k];
+      D = sc.g_sigma_mu * sc.Zinv - s->X.blocks[k];
+      D -= 0.5 * T;
+      D -= 0.5 * T.transpose();
+      continue;
+    }
+    ApplyH(block, &sc, s->X.blocks[k], dZ->blocks[k], &s->T.blocks[k]);
     dX->blocks[k] = s->G.blocks[k] - s->T.blocks[k];
   }
 }
@@ -781,8 +831,21 @@ void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, Bl
       s->T.blocks[k].setZero();
       continue;
     }
+    auto& sc = s->scaling[k];
+    if (block.cone.kind == ConeKind::PSD && sc.sparse_pattern) {
+      // Only A(T) is read: H(Rz) and T on the pattern, from (X Rz)' = Rz X.
+      if (!s->hrz_valid) {
+        Gemm(false, false, 1.0, s->Rz.blocks[k], s->X.blocks[k], 0.0, &sc.work3);
+        SymProductAtPattern(sc.work3, sc.Zinv, sc.pattern, &s->HRz.blocks[k]);
+      }
+      double* t = s->T.blocks[k].data();
+      const double* g = s->G.blocks[k].data();
+      const double* h = s->HRz.blocks[k].data();
+      for (const int o : sc.pattern) t[o] = g[o] - h[o];
+      continue;
+    }
     if (!s->hrz_valid) {
-      ApplyH(block, &s->scaling[k], s->X.blocks[k], s->Rz.blocks[k], &s->HRz.blocks[k]);
+      ApplyH(block, &sc, s->X.blocks[k], s->Rz.blocks[k], &s->HRz.blocks[k]);
     }
     s->T.blocks[k] = s->G.blocks[k] - s->HRz.blocks[k];
   }

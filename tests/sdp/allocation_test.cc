@@ -103,11 +103,12 @@ TEST(Allocation, NoneInsideTheIterationLoop) {
   if (!CERTIGEO_COUNT_MALLOC) GTEST_SKIP() << "malloc is AddressSanitizer's in this build";
   auto rng = TestRng();
   // Sparse and dense coefficients (the per-entry and the factored Schur paths), block orders
-  // on both sides of 20, 40 and 100 (Eigen, BLAS and LAPACK kernels, Lanczos step lengths).
+  // on both sides of 20, 40 and 100 (Eigen, BLAS and LAPACK kernels, Lanczos step lengths),
+  // and a large block whose coefficients touch few entries (products formed on that pattern).
   const struct {
     int n, m;
     double density;
-  } cases[] = {{12, 30, 0.1}, {22, 43, 0.02}, {22, 43, 1.0}, {44, 40, 0.05}, {120, 40, 0.02}};
+  } cases[] = {{12, 30, 0.1}, {22, 43, 0.02}, {22, 43, 1.0}, {44, 40, 0.05}, {120, 40, 0.02}, {120, 12, 0.001}};
   for (const auto& c : cases) {
     const ConicProblem p = FeasibleProblem(rng, c.n, c.m, c.density);
     int it_short = 0, it_long = 0;

@@ -97,8 +97,9 @@ void FormComplementarityRhs(const CompiledProblem& cp, IpmState* s, double sigma
 /// PSD block whose X + cap dX (Z + cap dZ) has a Cholesky factor counts as allowing `cap`
 /// without its eigenvalue being computed: callers that use min(1, gamma * step) only need to
 /// know that the step is at least 1 / gamma.  Blocks of order >= kLanczosMinDim take their
-/// step from a verified Lanczos estimate (lanczos.h: never short, at most 0.1% long, for steps
-/// up to 1) and from the exact eigenvalue only when that fails.
+/// step from a verified Lanczos estimate (VerifiedStepLanczos: never short, and proven at most
+/// 0.1% long, or a full step at most 0.995 of the distance) and from the exact eigenvalue only
+/// when that fails.
 void MaxSteps(const CompiledProblem& cp, IpmState* s, const BlockMatrix& dX, const BlockMatrix& dZ,
               double cap, double* alpha_x, double* alpha_z);
 

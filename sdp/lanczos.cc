@@ -135,9 +135,10 @@ bool VerifiedStepLanczos(const Eigen::MatrixXd& V, const Eigen::MatrixXd& L,
   double lmin = 0.0;
   if (!SmallestEigenvalueLanczos(L, D, kLanczosTol, ws, &lmin)) return false;
   const double a = lmin < 0.0 ? -1.0 / lmin : std::numeric_limits<double>::infinity();
-  // V + t D > 0 means a_true > t: with t = a / (1 + tol), a <= (1 + tol) a_true.  (a >= a_true
-  // holds anyway, the Ritz value being >= lambda_min.)
-  const double t = std::min(1.0, a / (1.0 + kVerifiedStepTol));
+  // V + t D > 0 means a_true > t: with t = a / (1 + tol), a <= (1 + tol) a_true; with the cap,
+  // a full step keeps the margin of the largest fraction.  (a >= a_true holds anyway, the Ritz
+  // value being >= lambda_min.)
+  const double t = std::min(a / (1.0 + kVerifiedStepTol), 1.0 / kLanczosMaxStepFraction);
   ws->shifted = V;
   ws->shifted.noalias() += t * D;
   if (!CholeskyLowerLapack(ws->shifted, &ws->factor)) return false;

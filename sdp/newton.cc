@@ -102,6 +102,8 @@ void IpmState::Allocate(const CompiledProblem& cp) {
         for (const auto& e : block.flat) sc.pattern.push_back(e.offset);
         std::sort(sc.pattern.begin(), sc.pattern.end());
         sc.pattern.erase(std::unique(sc.pattern.begin(), sc.pattern.end()), sc.pattern.end());
+        // LongDoubleApply reads all of G: it must never run on a pattern-only block.
+        static_assert(kLdBudgetMaxDim <= kLanczosMinDim && kLdRefineMaxDim <= kLanczosMinDim);
         // Forming the pattern costs 4 n flops an entry against 2 n^3 for the product it saves,
         // but in short dots that run ~15x slower than dgemm: theta4 (10% of the entries) lost
         // 3%, mcp, maxG and thetaG (under 1%) gain 10-20%.
@@ -534,8 +536,7 @@ void RecoverDirection(const CompiledProblem& cp, IpmState* s, const Eigen::Vecto
       Eigen::MatrixXd& T = s->T.blocks[k];
       Eigen::MatrixXd& D = dX->blocks[k];
       D = sc.g_sigma_mu * sc.Zinv - s->X.blocks[k];
-      D -= 0.5 * T;
-      D -= 0.5 * T.transpose();
+      D -= 0.5 * (T + T.transpose());  // one sum per entry pair: dX stays exactly symmetric
       continue;
     }
     ApplyH(block, &sc, s->X.blocks[k], dZ->blocks[k], &s->T.blocks[k]);

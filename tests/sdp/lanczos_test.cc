@@ -69,7 +69,8 @@ TEST(Lanczos, VerifiedStepBracketsTheTrueStep) {
     const int n = 100 + 20 * trial;
     const Eigen::MatrixXd V = RandomSpd(rng, n, 0.05);
     const Eigen::MatrixXd L = V.llt().matrixL();
-    // Scaled so that the true step lies in (0.2, 2): around the caps the solver uses.
+    // Scaled so that the true steps are 2, 1.33, 1, 0.8, 0.67 and 0.57: around the caps the
+    // solver uses.
     Eigen::MatrixXd D = RandomSymmetric(rng, n);
     const double exact0 = ExactSmallest(L, D);
     D *= (0.5 + 0.25 * trial) / -exact0;
@@ -80,24 +81,19 @@ TEST(Lanczos, VerifiedStepBracketsTheTrueStep) {
     if (!VerifiedStepLanczos(V, L, D, &ws, &step)) continue;  // refusing is always allowed
     ++accepted;
     EXPECT_GE(step, truth * (1.0 - 1e-9)) << n;
-    if (truth <= 1.0 + kVerifiedStepTol) {
-      EXPECT_LE(step, truth * (1.0 + kVerifiedStepTol)) << n;
-    } else {
-      EXPECT_GT(step, 1.0) << n;
-    }
+    // What the solver relies on: its largest step stays a margin inside.
+    EXPECT_LE(std::min(1.0, kLanczosMaxStepFraction * step),
+              kLanczosMaxStepFraction * (1.0 + kVerifiedStepTol) * truth) << n;
   }
   EXPECT_GE(accepted, 4) << "the estimate should usually be proven";
 }
 
-// The eigenvector of the smallest eigenvalue (-2) is orthogonal to the Krylov space of the
-// start vector, which only sees the eigenvalues 0.5 and -1: Lanczos reports -1, the step 1
-// against a true 1 / 2.  The proof must refuse it.
-TEST(Lanczos, EstimateThatMissedTheSmallestEigenvalueIsRejected) {
-  const int n = 120;
+// A symmetric D whose eigenvector for `hidden` is orthogonal to the Krylov space of the start
+// vector, which only sees the eigenvalues 0.5 and `seen`: Lanczos reports `seen`.
+Eigen::MatrixXd HiddenEigenvalueMatrix(int n, double hidden, double seen) {
   Eigen::VectorXd q0(n);
   LanczosStartVector(n, q0.data());
-  EXPECT_NEAR(q0.norm(), 1.0, 1e-14);
-  auto rng = TestRng();
+  std::mt19937_64 rng(7);
   std::normal_distribution<double> g;
   Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return g(rng); });
   B.col(0) = q0;
@@ -107,10 +103,20 @@ TEST(Lanczos, EstimateThatMissedTheSmallestEigenvalueIsRejected) {
   W.col(0) = (Q.col(0) + Q.col(2)) / std::sqrt(2.0);
   W.col(2) = (Q.col(0) - Q.col(2)) / std::sqrt(2.0);
   Eigen::VectorXd lambda = Eigen::VectorXd::Constant(n, 0.5);
-  lambda[1] = -2.0;  // W1 = Q1, orthogonal to q0
-  lambda[2] = -1.0;
-  Eigen::MatrixXd D = W * lambda.asDiagonal() * W.transpose();
-  D = (0.5 * (D + D.transpose())).eval();
+  lambda[1] = hidden;  // W1 = Q1, orthogonal to q0
+  lambda[2] = seen;
+  const Eigen::MatrixXd D = W * lambda.asDiagonal() * W.transpose();
+  return 0.5 * (D + D.transpose());
+}
+
+// The smallest eigenvalue -2 is hidden, Lanczos reports -1: the step 1 against a true 1 / 2.
+// The proof must refuse it.
+TEST(Lanczos, EstimateThatMissedTheSmallestEigenvalueIsRejected) {
+  const int n = 120;
+  Eigen::VectorXd q0(n);
+  LanczosStartVector(n, q0.data());
+  EXPECT_NEAR(q0.norm(), 1.0, 1e-14);
+  const Eigen::MatrixXd D = HiddenEigenvalueMatrix(n, -2.0, -1.0);
   const Eigen::MatrixXd V = Eigen::MatrixXd::Identity(n, n);
   const Eigen::MatrixXd& L = V;
   ASSERT_NEAR(-1.0 / ExactSmallest(L, D), 0.5, 1e-12);
@@ -121,6 +127,28 @@ TEST(Lanczos, EstimateThatMissedTheSmallestEigenvalueIsRejected) {
   EXPECT_NEAR(lmin, -1.0, 1e-9) << "the construction should hide the eigenvalue -2";
   double step = 0.0;
   EXPECT_FALSE(VerifiedStepLanczos(V, L, D, &ws, &step)) << "accepted step " << step;
+}
+
+// Near a full step: the hidden eigenvalue -0.999 allows 1.001, Lanczos sees -0.5 (step 2).  A
+// check at t = 1 would pass (I + D has the eigenvalue 0.001) and let the solver take the full
+// step at 0.999 of the distance; the proof must keep the margin of the largest fraction.
+TEST(Lanczos, EstimateThatMissedTheSmallestEigenvalueNearTheFullStepIsRejected) {
+  const int n = 120;
+  const Eigen::MatrixXd D = HiddenEigenvalueMatrix(n, -0.999, -0.5);
+  const Eigen::MatrixXd V = Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd& L = V;
+  const double truth = -1.0 / ExactSmallest(L, D);
+  ASSERT_NEAR(truth, 1.0 / 0.999, 1e-12);
+  LanczosWorkspace ws;
+  ws.Allocate(n);
+  double lmin = 0.0;
+  ASSERT_TRUE(SmallestEigenvalueLanczos(L, D, kLanczosTol, &ws, &lmin));
+  EXPECT_NEAR(lmin, -0.5, 1e-9) << "the construction should hide the eigenvalue -0.999";
+  double step = 0.0;
+  if (VerifiedStepLanczos(V, L, D, &ws, &step)) {
+    EXPECT_LE(std::min(1.0, kLanczosMaxStepFraction * step), kLanczosMaxStepFraction * truth)
+        << "accepted step " << step;
+  }
 }
 
 }  // namespace

@@ -109,45 +109,49 @@ Eigen::MatrixXd HiddenEigenvalueMatrix(int n, double hidden, double seen) {
   return 0.5 * (D + D.transpose());
 }
 
+// With V = L = I and D = HiddenEigenvalueMatrix(hidden, seen): the true step, the eigenvalue
+// Lanczos reports (it must report `seen`: else the construction failed), and the proof's verdict.
+struct HiddenCase {
+  double truth = 0.0, lmin = 0.0, step = 0.0;
+  bool accepted = false;
+};
+
+HiddenCase RunHidden(double hidden, double seen) {
+  const int n = 120;
+  const Eigen::MatrixXd D = HiddenEigenvalueMatrix(n, hidden, seen);
+  const Eigen::MatrixXd V = Eigen::MatrixXd::Identity(n, n);
+  LanczosWorkspace ws;
+  ws.Allocate(n);
+  HiddenCase c;
+  c.truth = -1.0 / ExactSmallest(V, D);
+  EXPECT_NEAR(c.truth, -1.0 / hidden, 1e-12);
+  EXPECT_TRUE(SmallestEigenvalueLanczos(V, D, kLanczosTol, &ws, &c.lmin));
+  EXPECT_NEAR(c.lmin, seen, 1e-9) << "the construction should hide the eigenvalue " << hidden;
+  c.accepted = VerifiedStepLanczos(V, V, D, &ws, &c.step);
+  return c;
+}
+
+TEST(Lanczos, StartVectorHasUnitNorm) {
+  Eigen::VectorXd q0(120);
+  LanczosStartVector(120, q0.data());
+  EXPECT_NEAR(q0.norm(), 1.0, 1e-14);
+}
+
 // The smallest eigenvalue -2 is hidden, Lanczos reports -1: the step 1 against a true 1 / 2.
 // The proof must refuse it.
 TEST(Lanczos, EstimateThatMissedTheSmallestEigenvalueIsRejected) {
-  const int n = 120;
-  Eigen::VectorXd q0(n);
-  LanczosStartVector(n, q0.data());
-  EXPECT_NEAR(q0.norm(), 1.0, 1e-14);
-  const Eigen::MatrixXd D = HiddenEigenvalueMatrix(n, -2.0, -1.0);
-  const Eigen::MatrixXd V = Eigen::MatrixXd::Identity(n, n);
-  const Eigen::MatrixXd& L = V;
-  ASSERT_NEAR(-1.0 / ExactSmallest(L, D), 0.5, 1e-12);
-  LanczosWorkspace ws;
-  ws.Allocate(n);
-  double lmin = 0.0;
-  ASSERT_TRUE(SmallestEigenvalueLanczos(L, D, kLanczosTol, &ws, &lmin));
-  EXPECT_NEAR(lmin, -1.0, 1e-9) << "the construction should hide the eigenvalue -2";
-  double step = 0.0;
-  EXPECT_FALSE(VerifiedStepLanczos(V, L, D, &ws, &step)) << "accepted step " << step;
+  const HiddenCase c = RunHidden(-2.0, -1.0);
+  EXPECT_FALSE(c.accepted) << "accepted step " << c.step;
 }
 
 // Near a full step: the hidden eigenvalue -0.999 allows 1.001, Lanczos sees -0.5 (step 2).  A
 // check at t = 1 would pass (I + D has the eigenvalue 0.001) and let the solver take the full
 // step at 0.999 of the distance; the proof must keep the margin of the largest fraction.
 TEST(Lanczos, EstimateThatMissedTheSmallestEigenvalueNearTheFullStepIsRejected) {
-  const int n = 120;
-  const Eigen::MatrixXd D = HiddenEigenvalueMatrix(n, -0.999, -0.5);
-  const Eigen::MatrixXd V = Eigen::MatrixXd::Identity(n, n);
-  const Eigen::MatrixXd& L = V;
-  const double truth = -1.0 / ExactSmallest(L, D);
-  ASSERT_NEAR(truth, 1.0 / 0.999, 1e-12);
-  LanczosWorkspace ws;
-  ws.Allocate(n);
-  double lmin = 0.0;
-  ASSERT_TRUE(SmallestEigenvalueLanczos(L, D, kLanczosTol, &ws, &lmin));
-  EXPECT_NEAR(lmin, -0.5, 1e-9) << "the construction should hide the eigenvalue -0.999";
-  double step = 0.0;
-  if (VerifiedStepLanczos(V, L, D, &ws, &step)) {
-    EXPECT_LE(std::min(1.0, kLanczosMaxStepFraction * step), kLanczosMaxStepFraction * truth)
-        << "accepted step " << step;
+  const HiddenCase c = RunHidden(-0.999, -0.5);
+  if (c.accepted) {
+    EXPECT_LE(std::min(1.0, kLanczosMaxStepFraction * c.step), kLanczosMaxStepFraction * c.truth)
+        << "accepted step " << c.step;
   }
 }
 

@@ -99,16 +99,19 @@ void IpmState::Allocate(const CompiledProblem& cp) {
         sc.lxinv_valid = sc.lzinv_valid = false;
         sc.work1 = sc.work2 = sc.work3 = Eigen::MatrixXd::Zero(n, n);
         sc.pattern.clear();
-        for (const auto& e : block.flat) sc.pattern.push_back(e.offset);
-        std::sort(sc.pattern.begin(), sc.pattern.end());
-        sc.pattern.erase(std::unique(sc.pattern.begin(), sc.pattern.end()), sc.pattern.end());
-        // LongDoubleApply reads all of G: it must never run on a pattern-only block.
-        static_assert(kLdBudgetMaxDim <= kLanczosMinDim && kLdRefineMaxDim <= kLanczosMinDim);
-        // Forming the pattern costs 4 n flops an entry against 2 n^3 for the product it saves,
-        // but in short dots that run ~15x slower than dgemm: theta4 (10% of the entries) lost
-        // 3%, mcp, maxG and thetaG (under 1%) gain 10-20%.
-        sc.sparse_pattern = n >= kLanczosMinDim && !block.factored_schur &&
-                            sc.pattern.size() * 32 <= static_cast<size_t>(n) * n;
+        sc.sparse_pattern = false;
+        if (n >= kLanczosMinDim && !block.factored_schur) {
+          // Only here: sorting every entry costs more than a small solve (rand22d: 22k entries).
+          for (const auto& e : block.flat) sc.pattern.push_back(e.offset);
+          std::sort(sc.pattern.begin(), sc.pattern.end());
+          sc.pattern.erase(std::unique(sc.pattern.begin(), sc.pattern.end()), sc.pattern.end());
+          // LongDoubleApply reads all of G: it must never run on a pattern-only block.
+          static_assert(kLdBudgetMaxDim <= kLanczosMinDim && kLdRefineMaxDim <= kLanczosMinDim);
+          // Forming the pattern costs 4 n flops an entry against 2 n^3 for the product it
+          // saves, but in short dots that run ~15x slower than dgemm: theta4 (10% of the
+          // entries) lost 3%, mcp, maxG and thetaG (under 1%) gain 10-20%.
+          sc.sparse_pattern = sc.pattern.size() * 32 <= static_cast<size_t>(n) * n;
+        }
         sc.g_fused = false;
         if (sc.sparse_pattern) sc.corr_pt = sc.work1;
         if (n >= kEigMinDim) {

@@ -39,9 +39,13 @@ struct Strategy {
 constexpr Strategy kStrategies[] = {{0.995, 0.1}, {0.9, 0.1}, {0.995, 0.3}};
 constexpr int kNumStrategies = static_cast<int>(sizeof(kStrategies) / sizeof(kStrategies[0]));
 // Lanczos step lengths (sdp/lanczos.h) are proven for steps of at most this fraction.
-static_assert(kStrategies[0].max_step_fraction <= internal::kLanczosMaxStepFraction &&
-                  kStrategies[1].max_step_fraction <= internal::kLanczosMaxStepFraction &&
-                  kStrategies[2].max_step_fraction <= internal::kLanczosMaxStepFraction,
+constexpr bool StepFractionsProvenByLanczos() {
+  for (const Strategy& st : kStrategies) {
+    if (st.max_step_fraction > internal::kLanczosMaxStepFraction) return false;
+  }
+  return true;
+}
+static_assert(StepFractionsProvenByLanczos(),
               "a strategy takes a larger fraction than the Lanczos proof covers");
 constexpr int kRecentIterates = 6;     // iterates kept as upper-bound candidates
 

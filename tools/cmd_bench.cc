@@ -120,8 +120,8 @@ std::vector<std::string> DefaultSdplibNames() {
     for (int i = 1; i <= 4; ++i) v.push_back(std::string(base) + "124-" + std::to_string(i));
     for (int i = 1; i <= 4; ++i) v.push_back(std::string(base) + "250-" + std::to_string(i));
   }
-  // Orders 500-1000: the SDPLIB set is every problem the machine solves in reasonable time.  The minutes-long ones (qpG11, maxG32, qpG51) can be
-  // named in --problems.
+  // Orders 500-1000: the SDPLIB set is every problem the machine solves in reasonable time.
+  // The minutes-long ones (qpG11, maxG32, qpG51) can be named in --problems.
   for (int i = 1; i <= 4; ++i) v.push_back("mcp500-" + std::to_string(i));
   for (const char* s : {"maxG11", "maxG51", "thetaG11"}) v.emplace_back(s);
   return v;

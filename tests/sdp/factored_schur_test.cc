@@ -18,6 +18,7 @@
 namespace certigeo::sdp::internal {
 namespace {
 
+using certigeo::sdp::testing::RandomSpd;
 using certigeo::sdp::testing::TestRng;
 
 // One PSD block of order n and m variables with coefficients of the given density; with
@@ -46,11 +47,6 @@ ConicProblem RandomProblem(std::mt19937_64& rng, int n, int m, double density, i
   return p;
 }
 
-Eigen::MatrixXd RandomSpd(std::mt19937_64& rng, int n) {
-  std::normal_distribution<double> g;
-  const Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return g(rng); });
-  return B * B.transpose() / n + 0.1 * Eigen::MatrixXd::Identity(n, n);
-}
 
 Eigen::MatrixXd Lower(const Eigen::MatrixXd& A) {
   return A.llt().matrixL().toDenseMatrix();
@@ -79,7 +75,7 @@ TEST(FactoredSchur, EqualsThePerEntryFormula) {
       const CompiledProblem cp = Compile(RandomProblem(rng, n, m, 0.9, skip));
       const CompiledBlock& block = cp.blocks[0];
       ASSERT_TRUE(block.factored_schur) << "n = " << n;
-      const Eigen::MatrixXd X = RandomSpd(rng, n), Z = RandomSpd(rng, n);
+      const Eigen::MatrixXd X = RandomSpd(rng, n, 0.1), Z = RandomSpd(rng, n, 0.1);
       const Eigen::MatrixXd LX = Lower(X), LZ = Lower(Z);
       const Eigen::MatrixXd R = LZ.triangularView<Eigen::Lower>().solve(
           Eigen::MatrixXd::Identity(n, n));

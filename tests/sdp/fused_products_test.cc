@@ -15,6 +15,8 @@ namespace certigeo::sdp::internal {
 namespace {
 
 using certigeo::sdp::testing::TestRng;
+using certigeo::sdp::testing::RandomSpd;
+using certigeo::sdp::testing::RandomSymmetric;
 
 // One PSD block of order n with m coefficient matrices of `entries` random entries each.
 ConicProblem SparseBlockProblem(std::mt19937_64& rng, int n, int m, int entries) {
@@ -35,17 +37,7 @@ ConicProblem SparseBlockProblem(std::mt19937_64& rng, int n, int m, int entries)
   return p;
 }
 
-Eigen::MatrixXd RandomSpd(std::mt19937_64& rng, int n) {
-  std::normal_distribution<double> g;
-  const Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return g(rng); });
-  return B * B.transpose() / n + 0.5 * Eigen::MatrixXd::Identity(n, n);
-}
 
-Eigen::MatrixXd RandomSymmetric(std::mt19937_64& rng, int n) {
-  std::normal_distribution<double> g;
-  const Eigen::MatrixXd D = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return g(rng); });
-  return 0.5 * (D + D.transpose());
-}
 
 struct Directions {
   Eigen::VectorXd dy_aff, dy;
@@ -76,7 +68,7 @@ TEST(FusedProducts, PatternPathGivesTheDirectionsOfTheFullProducts) {
   auto rng = TestRng();
   const int n = 120, m = 10;
   const CompiledProblem cp = Compile(SparseBlockProblem(rng, n, m, 6));
-  const Eigen::MatrixXd X = RandomSpd(rng, n), Z = RandomSpd(rng, n);
+  const Eigen::MatrixXd X = RandomSpd(rng, n, 0.5), Z = RandomSpd(rng, n, 0.5);
   const Eigen::MatrixXd Rz = 0.1 * RandomSymmetric(rng, n);  // infeasible start: H(Rz) counts
   std::normal_distribution<double> g;
   const Eigen::VectorXd rb = Eigen::VectorXd::NullaryExpr(m, [&] { return g(rng); });

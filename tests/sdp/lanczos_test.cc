@@ -14,18 +14,10 @@ namespace certigeo::sdp::internal {
 namespace {
 
 using certigeo::sdp::testing::TestRng;
+using certigeo::sdp::testing::RandomSpd;
+using certigeo::sdp::testing::RandomSymmetric;
 
-Eigen::MatrixXd RandomSpd(std::mt19937_64& rng, int n, double shift) {
-  std::normal_distribution<double> g;
-  const Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return g(rng); });
-  return B * B.transpose() / n + shift * Eigen::MatrixXd::Identity(n, n);
-}
 
-Eigen::MatrixXd RandomSymmetric(std::mt19937_64& rng, int n) {
-  std::normal_distribution<double> g;
-  Eigen::MatrixXd D = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return g(rng); });
-  return 0.5 * (D + D.transpose());
-}
 
 double ExactSmallest(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D) {
   Eigen::MatrixXd S = L.triangularView<Eigen::Lower>().solve(D);

@@ -100,6 +100,16 @@ bool PublishedValueIsWrong(const std::string& name) {
   return name == "hinf5" || name == "hinf12" || name == "hinf13" || name == "hinf15";
 }
 
+// Both objectives within `tol` of `ref`, relative to max(1, |ref|); returns that scale.
+double ExpectObjectivesNear(const Solution& sol, const Published& ref, double tol) {
+  const double scale = std::max(1.0, std::abs(ref.value));
+  EXPECT_LE(std::abs(sol.cert.primal_obj - ref.value) / scale, tol)
+      << "primal " << sol.cert.primal_obj << " vs " << ref.text;
+  EXPECT_LE(std::abs(sol.cert.dual_obj - ref.value) / scale, tol)
+      << "dual " << sol.cert.dual_obj << " vs " << ref.text;
+  return scale;
+}
+
 class Sdplib : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Sdplib, MatchesPublishedOptimum) {
@@ -128,11 +138,7 @@ TEST_P(Sdplib, MatchesPublishedOptimum) {
   std::string why;
   EXPECT_TRUE(VerifyCertificate(*problem, sol, settings, &why)) << why;
   if (PublishedValueIsWrong(name)) return;
-  const double scale = std::max(1.0, std::abs(pub.value));
-  EXPECT_LE(std::abs(sol.cert.primal_obj - pub.value) / scale, tol)
-      << "primal " << sol.cert.primal_obj << " vs published " << pub.text;
-  EXPECT_LE(std::abs(sol.cert.dual_obj - pub.value) / scale, tol)
-      << "dual " << sol.cert.dual_obj << " vs published " << pub.text;
+  const double scale = ExpectObjectivesNear(sol, pub, tol);
   // The safe bound brackets the optimum whenever it is finite.
   if (std::isfinite(sol.cert.safe_lower_bound)) {
     EXPECT_LE(sol.cert.safe_lower_bound, pub.value + tol * scale);
@@ -207,11 +213,7 @@ TEST_P(SdplibLarge, MatchesPublishedOrCorrectedOptimum) {
   std::string why;
   EXPECT_TRUE(VerifyCertificate(*problem, sol, settings, &why)) << why;
   const double tol = std::max(1e-6, PrintedPrecision(ref));
-  const double scale = std::max(1.0, std::abs(ref.value));
-  EXPECT_LE(std::abs(sol.cert.primal_obj - ref.value) / scale, tol)
-      << "primal " << sol.cert.primal_obj << " vs " << ref.text;
-  EXPECT_LE(std::abs(sol.cert.dual_obj - ref.value) / scale, tol)
-      << "dual " << sol.cert.dual_obj << " vs " << ref.text;
+  const double scale = ExpectObjectivesNear(sol, ref, tol);
   ASSERT_TRUE(std::isfinite(sol.cert.safe_lower_bound)) << c.name;
   EXPECT_LE(sol.cert.safe_lower_bound, ref.value + tol * scale);
   if (c.corrected) {

@@ -5,6 +5,7 @@
 #include <random>
 #include <string>
 
+#include <Eigen/Core>
 #include <gtest/gtest.h>
 
 #include "sdp/problem.h"
@@ -16,6 +17,20 @@ inline std::mt19937_64 TestRng() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   const std::string name = std::string(info->test_suite_name()) + "." + info->name();
   return std::mt19937_64(std::hash<std::string>{}(name));
+}
+
+/// B B' / n + shift I for a standard normal n x n B: symmetric positive definite.
+inline Eigen::MatrixXd RandomSpd(std::mt19937_64& rng, int n, double shift) {
+  std::normal_distribution<double> g;
+  const Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return g(rng); });
+  return B * B.transpose() / n + shift * Eigen::MatrixXd::Identity(n, n);
+}
+
+/// The symmetric part of a standard normal n x n matrix.
+inline Eigen::MatrixXd RandomSymmetric(std::mt19937_64& rng, int n) {
+  std::normal_distribution<double> g;
+  const Eigen::MatrixXd D = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return g(rng); });
+  return 0.5 * (D + D.transpose());
 }
 
 /// min y s.t. y - 1 >= 0 (PSD 1x1); value 1.

@@ -21,6 +21,7 @@ option(CERTIGEO_FUZZ "Build libFuzzer harnesses (clang)" OFF)
 # compiled with AVX is interposed across its .so boundary (see ../shared/notes/dependencies.md).
 include(cmake/Warnings.cmake)
 include(cmake/certigeoLibrary.cmake)
+include(cmake/certigeoUnity.cmake)
 if(CERTIGEO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

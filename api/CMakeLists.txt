@@ -13,3 +13,4 @@ target_link_libraries(certigeo_api PUBLIC certigeo_sdp ${problem_libraries}
                       nlohmann_json::nlohmann_json)
 certigeo_library(certigeo_api)
 certigeo_warnings(certigeo_api)
+certigeo_unity(certigeo_api)

@@ -3,6 +3,7 @@
 // world-to-camera; relative pose X2 = R X1 + t with |t| = 1; similarity v = s R u + t).
 #pragma once
 
+#include <chrono>
 #include <string>
 
 #include "problems/absolute_pose/absolute_pose.h"
@@ -35,6 +36,11 @@ struct PeerResult {
 using AbsolutePeerResult = PeerResult<absolute_pose::PoseModel>;
 using RelativePeerResult = PeerResult<relative_pose::RelativePoseModel>;
 using SimilarityPeerResult = PeerResult<similarity::SimilarityModel>;
+
+/// Wall seconds since t0 (a peer's time_s).
+inline double SecondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 /// E = [t]x R.
 Eigen::Matrix3d EssentialFromPose(const Eigen::Matrix3d& R, const Eigen::Vector3d& t);

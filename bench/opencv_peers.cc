@@ -16,10 +16,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 absolute_pose::PoseModel FromRvecTvec(const cv::Mat& rvec, const cv::Mat& tvec) {
   cv::Mat Rcv;
   cv::Rodrigues(rvec, Rcv);
@@ -71,7 +67,7 @@ AbsolutePeerResult OpencvAbsolutePose(const absolute_pose::AbsolutePoseData& dat
   }
   if (!ok || rvec.empty()) {
     if (r.message.empty()) r.message = "cv::solvePnPRansac found no model";
-    r.time_s = Seconds(t0);
+    r.time_s = SecondsSince(t0);
     return r;
   }
   const absolute_pose::PoseModel raw = FromRvecTvec(rvec, tvec);
@@ -95,7 +91,7 @@ AbsolutePeerResult OpencvAbsolutePose(const absolute_pose::AbsolutePoseData& dat
       // keep the RANSAC model
     }
   }
-  r.time_s = Seconds(t0);
+  r.time_s = SecondsSince(t0);
   return r;
 }
 
@@ -115,7 +111,7 @@ RelativePeerResult OpencvRelativePose(const relative_pose::RelativePoseData& dat
                                            r.iteration_cap, mask);
     if (E.rows < 3 || E.cols != 3) {
       r.message = "cv::findEssentialMat found no model";
-      r.time_s = Seconds(t0);
+      r.time_s = SecondsSince(t0);
       return r;
     }
     // Several solutions come stacked; the first is the one RANSAC scored best.
@@ -128,7 +124,7 @@ RelativePeerResult OpencvRelativePose(const relative_pose::RelativePoseData& dat
     cv::cv2eigen(tcv.reshape(1, 3), t);
     if (!(t.norm() > 0.0) || !m.R.allFinite()) {
       r.message = "cv::recoverPose returned no pose";
-      r.time_s = Seconds(t0);
+      r.time_s = SecondsSince(t0);
       return r;
     }
     m.t = t.normalized();
@@ -138,7 +134,7 @@ RelativePeerResult OpencvRelativePose(const relative_pose::RelativePoseData& dat
   } catch (const cv::Exception& e) {
     r.message = std::string("OpenCV: ") + e.what();
   }
-  r.time_s = Seconds(t0);
+  r.time_s = SecondsSince(t0);
   return r;
 }
 

@@ -23,10 +23,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 double MeanFocal(const Eigen::Matrix3d& K) { return 0.5 * (K(0, 0) + K(1, 1)); }
 
 opengv::bearingVectors_t Bearings(const std::vector<Eigen::Vector2d>& px, const Eigen::Matrix3d& K) {
@@ -146,7 +142,7 @@ AbsolutePeerResult OpengvAbsolutePose(const absolute_pose::AbsolutePoseData& dat
   const double thr = OpengvAbsoluteThreshold(data.epsilon, MeanFocal(data.K));
   if (!RunRansac(problem, thr, options, 4, &ransac, &r.iterations, &r.iteration_cap)) {
     r.message = "OpenGV RANSAC found no model";
-    r.time_s = Seconds(t0);
+    r.time_s = SecondsSince(t0);
     return r;
   }
   const absolute_pose::PoseModel raw = FromOpengvAbsolute(ransac.model_coefficients_);
@@ -161,7 +157,7 @@ AbsolutePeerResult OpengvAbsolutePose(const absolute_pose::AbsolutePoseData& dat
         r.model = m;
     }
   }
-  r.time_s = Seconds(t0);
+  r.time_s = SecondsSince(t0);
   return r;
 }
 
@@ -179,7 +175,7 @@ RelativePeerResult OpengvRelativePose(const relative_pose::RelativePoseData& dat
   if (!RunRansac(problem, OpengvRelativeThreshold(data.epsilon), options, 8, &ransac,
                  &r.iterations, &r.iteration_cap)) {
     r.message = "OpenGV RANSAC found no model";
-    r.time_s = Seconds(t0);
+    r.time_s = SecondsSince(t0);
     return r;
   }
   const relative_pose::RelativePoseModel raw = FromOpengvRelative(ransac.model_coefficients_);
@@ -194,7 +190,7 @@ RelativePeerResult OpengvRelativePose(const relative_pose::RelativePoseData& dat
         r.model = m;
     }
   }
-  r.time_s = Seconds(t0);
+  r.time_s = SecondsSince(t0);
   return r;
 }
 
@@ -206,7 +202,7 @@ SimilarityPeerResult OpengvSimilarity(const similarity::SimilarityData& data,
   opengv::sac::Ransac<SimilaritySacProblem> ransac;
   if (!RunRansac(problem, data.epsilon, options, 3, &ransac, &r.iterations, &r.iteration_cap)) {
     r.message = "OpenGV RANSAC found no model";
-    r.time_s = Seconds(t0);
+    r.time_s = SecondsSince(t0);
     return r;
   }
   const similarity::SimilarityModel raw = FromSim(ransac.model_coefficients_);
@@ -218,7 +214,7 @@ SimilarityPeerResult OpengvSimilarity(const similarity::SimilarityData& data,
     const similarity::SimilarityModel m = FromSim(refined);
     if (similarity::InlierSet(data, m).size() >= similarity::InlierSet(data, raw).size()) r.model = m;
   }
-  r.time_s = Seconds(t0);
+  r.time_s = SecondsSince(t0);
   return r;
 }
 

@@ -18,3 +18,4 @@ add_library(certigeo_io STATIC
 certigeo_library(certigeo_io)
 target_link_libraries(certigeo_io PUBLIC Eigen3::Eigen PRIVATE GeographicLib::GeographicLib)
 certigeo_warnings(certigeo_io)
+certigeo_unity(certigeo_io)

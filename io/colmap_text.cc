@@ -12,16 +12,10 @@ namespace certigeo::io {
 namespace {
 
 namespace fs = std::filesystem;
+using detail::LineError;
 using detail::ParseDouble;
 using detail::ParseFinite;
 using detail::Trim;
-
-// Builds "path:line: what".
-Status LineError(const std::string& path, std::size_t line, const std::string& what) {
-  std::string msg = detail::Where(path, line);
-  msg += what;
-  return Status::Error(std::move(msg));
-}
 
 bool IsSkippable(std::string_view trimmed) { return trimmed.empty() || trimmed.front() == '#'; }
 

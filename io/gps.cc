@@ -13,13 +13,8 @@
 namespace certigeo::io {
 namespace {
 
+using detail::LineError;
 using detail::Trim;
-
-Status LineError(const std::string& source, std::size_t line, const std::string& what) {
-  std::string msg = detail::Where(source, line);
-  msg += what;
-  return Status::Error(std::move(msg));
-}
 
 // Splits one CSV line into trimmed fields; handles double quotes and '#' comments outside quotes.
 // Returns false with *why on an unterminated quote or text after a closing quote.

@@ -9,15 +9,8 @@
 #include "io/text_util.h"
 
 namespace certigeo::io {
-namespace {
 
-Status LineError(const std::string& path, std::size_t line, const std::string& what) {
-  std::string msg = detail::Where(path, line);
-  msg += what;
-  return Status::Error(std::move(msg));
-}
-
-}  // namespace
+using detail::LineError;
 
 Eigen::Matrix3d StrechaCamera::RotationWorldToCamera() const {
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(world_from_camera.transpose(), Eigen::ComputeFullU | Eigen::ComputeFullV);

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <system_error>
+#include <utility>
 
 namespace certigeo::io::detail {
 
@@ -91,6 +92,12 @@ std::string Where(const std::string& path, std::size_t line) {
   std::ostringstream os;
   os << path << ":" << line << ": ";
   return os.str();
+}
+
+Status LineError(const std::string& path, std::size_t line, const std::string& what) {
+  std::string msg = Where(path, line);
+  msg += what;
+  return Status::Error(std::move(msg));
 }
 
 std::vector<std::string_view> SplitLines(std::string_view text) {

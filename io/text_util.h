@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "io/result.h"
+
 namespace certigeo::io::detail {
 
 /// Strips spaces, tabs, CR and LF from both ends.
@@ -32,5 +34,7 @@ std::string FormatDouble(double v);
 
 /// "path:line: " prefix for messages.
 std::string Where(const std::string& path, std::size_t line);
+/// The error "path:line: what".
+Status LineError(const std::string& path, std::size_t line, const std::string& what);
 
 }  // namespace certigeo::io::detail

@@ -11,6 +11,7 @@ function(certigeo_test_folder name folder)
     CERTIGEO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CERTIGEO_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
   certigeo_warnings(${name})
+  certigeo_unity(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 

@@ -9,6 +9,7 @@ target_link_libraries(certigeo PRIVATE certigeo_api certigeo_sdp certigeo_io ${p
                       nlohmann_json::nlohmann_json CLI11::CLI11
                       opengv ${OpenCV_LIBS})
 certigeo_warnings(certigeo)
+certigeo_unity(certigeo)
 
 # `cmake --install`: the CLI goes to <prefix>/bin (the libraries: cmake/certigeoInstall.cmake).
 install(TARGETS certigeo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cli)

@@ -26,7 +26,7 @@
 #include "tools/commands.h"
 #include "tools/verbosity.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::cmd_batch {
 
 namespace {
 
@@ -264,8 +264,8 @@ void RegisterBatchCommand(CLI::App* app, int* exit_code) {
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }
 
-const bool kRegistered = RegisterTopCommand("batch", &RegisterBatchCommand);
+const bool kRegisteredBatch = RegisterTopCommand("batch", &RegisterBatchCommand);
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::cmd_batch

@@ -28,7 +28,7 @@
 #include "tools/commands.h"
 #include "tools/json_util.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::cmd_bench {
 
 namespace {
 
@@ -551,9 +551,9 @@ void RegisterBenchRoot(CLI::App* app, int* exit_code) {
   for (const auto& [name, registration] : BenchCommands()) registration(bench, exit_code);
 }
 
-const bool kRegisteredSdp = RegisterBenchCommand("sdp", &RegisterBenchSdpCommand);
-const bool kRegisteredRoot = RegisterTopCommand("bench", &RegisterBenchRoot);
+const bool kRegisteredBenchSdp = RegisterBenchCommand("sdp", &RegisterBenchSdpCommand);
+const bool kRegisteredBenchRoot = RegisterTopCommand("bench", &RegisterBenchRoot);
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::cmd_bench

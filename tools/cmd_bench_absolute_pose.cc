@@ -18,7 +18,7 @@
 #include "tools/json_util.h"
 #include "tools/svg_plot.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::cmd_bench_absolute_pose {
 
 namespace {
 
@@ -252,8 +252,9 @@ void RegisterBenchAbsolutePoseCommand(CLI::App* bench, int* exit_code) {
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }
 
-const bool kRegistered = RegisterBenchCommand("absolute-pose", &RegisterBenchAbsolutePoseCommand);
+const bool kRegisteredBenchAbsolutePose =
+    RegisterBenchCommand("absolute-pose", &RegisterBenchAbsolutePoseCommand);
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::cmd_bench_absolute_pose

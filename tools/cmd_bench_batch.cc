@@ -21,7 +21,7 @@
 #include "tools/bench_report.h"
 #include "tools/commands.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::cmd_bench_batch {
 
 namespace {
 
@@ -132,8 +132,8 @@ void RegisterBatchBench(CLI::App* bench, int* exit_code) {
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }
 
-const bool kRegistered = RegisterBenchCommand("batch", &RegisterBatchBench);
+const bool kRegisteredBenchBatch = RegisterBenchCommand("batch", &RegisterBatchBench);
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::cmd_bench_batch

@@ -17,7 +17,7 @@
 #include "tools/commands.h"
 #include "tools/svg_plot.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::cmd_bench_relative_pose {
 
 namespace {
 
@@ -171,8 +171,9 @@ void RegisterBenchRelativePoseCommand(CLI::App* bench, int* exit_code) {
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }
 
-const bool kRegistered = RegisterBenchCommand("relative-pose", &RegisterBenchRelativePoseCommand);
+const bool kRegisteredBenchRelativePose =
+    RegisterBenchCommand("relative-pose", &RegisterBenchRelativePoseCommand);
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::cmd_bench_relative_pose

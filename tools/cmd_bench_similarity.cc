@@ -27,7 +27,7 @@
 #include "tools/json_util.h"
 #include "tools/svg_plot.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::cmd_bench_similarity {
 
 namespace {
 
@@ -697,8 +697,9 @@ void RegisterBenchSimilarityCommand(CLI::App* bench, int* exit_code) {
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }
 
-const bool kRegistered = RegisterBenchCommand("similarity", &RegisterBenchSimilarityCommand);
+const bool kRegisteredBenchSimilarity =
+    RegisterBenchCommand("similarity", &RegisterBenchSimilarityCommand);
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::cmd_bench_similarity

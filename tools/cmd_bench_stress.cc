@@ -30,7 +30,7 @@
 #include "tools/commands.h"
 #include "tools/stress_tally.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::cmd_bench_stress {
 
 namespace {
 
@@ -227,8 +227,8 @@ void RegisterBenchStressCommand(CLI::App* bench, int* exit_code) {
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }
 
-const bool kRegistered = RegisterBenchCommand("stress", &RegisterBenchStressCommand);
+const bool kRegisteredBenchStress = RegisterBenchCommand("stress", &RegisterBenchStressCommand);
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::cmd_bench_stress

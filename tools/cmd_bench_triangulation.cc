@@ -37,7 +37,7 @@
 #include "tools/json_util.h"
 #include "tools/svg_plot.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::cmd_bench_triangulation {
 
 namespace {
 
@@ -804,8 +804,9 @@ void RegisterBenchTriangulationCommand(CLI::App* bench, int* exit_code) {
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }
 
-const bool kRegistered = RegisterBenchCommand("triangulation", &RegisterBenchTriangulationCommand);
+const bool kRegisteredBenchTriangulation =
+    RegisterBenchCommand("triangulation", &RegisterBenchTriangulationCommand);
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::cmd_bench_triangulation

@@ -24,7 +24,7 @@
 #include "bench/similarity_scenes.h"
 #include "tools/commands.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::cmd_compare {
 
 namespace {
 
@@ -430,8 +430,8 @@ void RegisterCompareCommand(CLI::App* app, int* exit_code) {
   cmd->callback([a, exit_code]() { *exit_code = Run(*a); });
 }
 
-const bool kRegistered = RegisterTopCommand("compare", &RegisterCompareCommand);
+const bool kRegisteredCompare = RegisterTopCommand("compare", &RegisterCompareCommand);
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::cmd_compare

@@ -24,7 +24,7 @@
 #include "tools/commands.h"
 #include "tools/svg_plot.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::cmd_register_gps {
 
 namespace {
 
@@ -209,8 +209,8 @@ void RegisterRegisterGpsCommand(CLI::App* app, int* exit_code) {
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }
 
-const bool kRegistered = RegisterTopCommand("register-gps", &RegisterRegisterGpsCommand);
+const bool kRegisteredRegisterGps = RegisterTopCommand("register-gps", &RegisterRegisterGpsCommand);
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::cmd_register_gps

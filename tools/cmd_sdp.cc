@@ -10,7 +10,7 @@
 #include "tools/commands.h"
 #include "tools/verbosity.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::cmd_sdp {
 
 namespace {
 
@@ -75,8 +75,8 @@ void RegisterSdpCommand(CLI::App* app, int* exit_code) {
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }
 
-const bool kRegistered = RegisterTopCommand("sdp", &RegisterSdpCommand);
+const bool kRegisteredSdp = RegisterTopCommand("sdp", &RegisterSdpCommand);
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::cmd_sdp

@@ -11,7 +11,7 @@
 #include "api/solve_problem.h"
 #include "tools/commands.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::cmd_solve {
 
 namespace {
 
@@ -79,8 +79,8 @@ void RegisterSolveCommand(CLI::App* app, int* exit_code) {
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }
 
-const bool kRegistered = RegisterTopCommand("solve", &RegisterSolveCommand);
+const bool kRegisteredSolve = RegisterTopCommand("solve", &RegisterSolveCommand);
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::cmd_solve

@@ -40,7 +40,7 @@
 #include "tools/json_util.h"
 #include "tools/verbosity.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::cmd_triangulate_model {
 
 namespace {
 
@@ -697,8 +697,9 @@ void RegisterTriangulateModelCommand(CLI::App* app, int* exit_code) {
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }
 
-const bool kRegistered = RegisterTopCommand("triangulate-model", &RegisterTriangulateModelCommand);
+const bool kRegisteredTriangulateModel =
+    RegisterTopCommand("triangulate-model", &RegisterTriangulateModelCommand);
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::cmd_triangulate_model

@@ -5,14 +5,16 @@
 //
 //   namespace {
 //   void PrintMyKind(const nlohmann::json& result);   // the human summary of `solve`
-//   const bool kRegistered = certigeo::cli::RegisterSolveKind("my_kind", &PrintMyKind);
+//   const bool kRegisteredMyKind = certigeo::cli::RegisterSolveKind("my_kind", &PrintMyKind);
 //   }
 //
 // Solving itself is not the CLI's business: every kind is solved by api::SolveProblem
 // (api/solve_problem.h), shared with `certigeo batch` and the Python package.
 //
 // tools/*.cc are compiled straight into the executable (not a static library), so these
-// registrations are never dropped by the linker.
+// registrations are never dropped by the linker.  They are compiled as a unity build
+// (cmake/certigeoUnity.cmake): names in a file's anonymous namespace need file-specific
+// spellings, as kRegisteredMyKind above.
 #pragma once
 
 #include <map>

@@ -6,7 +6,7 @@
 
 #include "tools/registry.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::solve_absolute_pose_kind {
 
 namespace {
 
@@ -24,8 +24,8 @@ void PrintHuman(const nlohmann::json& j) {
   if (!msg.empty()) std::cout << "message       " << msg << "\n";
 }
 
-const bool kRegistered = RegisterSolveKind("absolute_pose", &PrintHuman);
+const bool kRegisteredSolveAbsolutePoseKind = RegisterSolveKind("absolute_pose", &PrintHuman);
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::solve_absolute_pose_kind

@@ -6,7 +6,7 @@
 
 #include "tools/registry.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::solve_relative_pose_kind {
 
 namespace {
 
@@ -23,8 +23,8 @@ void PrintHuman(const nlohmann::json& j) {
   }
 }
 
-const bool kRegistered = RegisterSolveKind("relative_pose", &PrintHuman);
+const bool kRegisteredSolveRelativePoseKind = RegisterSolveKind("relative_pose", &PrintHuman);
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::solve_relative_pose_kind

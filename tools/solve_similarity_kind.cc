@@ -6,7 +6,7 @@
 
 #include "tools/registry.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::solve_similarity_kind {
 
 namespace {
 
@@ -20,8 +20,8 @@ void PrintHuman(const nlohmann::json& j) {
             << j["time_s"] << " s\n";
 }
 
-const bool kRegistered = RegisterSolveKind("similarity", &PrintHuman);
+const bool kRegisteredSolveSimilarityKind = RegisterSolveKind("similarity", &PrintHuman);
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::solve_similarity_kind

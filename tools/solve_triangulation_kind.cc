@@ -6,7 +6,7 @@
 
 #include "tools/registry.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::solve_triangulation_kind {
 
 namespace {
 
@@ -22,8 +22,8 @@ void PrintHuman(const nlohmann::json& j) {
             << "message       " << j["message"].get<std::string>() << "\n";
 }
 
-const bool kRegistered = RegisterSolveKind("triangulation", &PrintHuman);
+const bool kRegisteredSolveTriangulationKind = RegisterSolveKind("triangulation", &PrintHuman);
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::solve_triangulation_kind

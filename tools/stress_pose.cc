@@ -18,7 +18,7 @@
 #include "problems/relative_pose/relative_pose.h"
 #include "tools/stress_tally.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::stress_pose {
 
 namespace {
 
@@ -162,9 +162,11 @@ StressTally StressRelativePose(int count, std::uint64_t seed) {
   return t;
 }
 
-const bool kRegisteredAbs = RegisterStressModule({"absolute_pose", &StressAbsolutePose});
-const bool kRegisteredRel = RegisterStressModule({"relative_pose", &StressRelativePose});
+const bool kRegisteredStressAbsolutePose =
+    RegisterStressModule({"absolute_pose", &StressAbsolutePose});
+const bool kRegisteredStressRelativePose =
+    RegisterStressModule({"relative_pose", &StressRelativePose});
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::stress_pose

@@ -11,7 +11,7 @@
 #include "problems/triangulation/triangulation.h"
 #include "tools/stress_tally.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::stress_triangulation {
 
 namespace {
 
@@ -67,8 +67,9 @@ StressTally StressTriangulation(int count, std::uint64_t seed) {
   return t;
 }
 
-const bool kRegistered = RegisterStressModule({"triangulation", &StressTriangulation});
+const bool kRegisteredStressTriangulation =
+    RegisterStressModule({"triangulation", &StressTriangulation});
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::stress_triangulation

@@ -15,7 +15,7 @@
 #include "problems/triangulation/triangulation.h"
 #include "tools/stress_tally.h"
 
-namespace certigeo::cli {
+namespace certigeo::cli::stress_triangulation_planar {
 
 namespace {
 
@@ -100,9 +100,9 @@ StressTally StressPlanarTriangulation(int count, std::uint64_t seed) {
   return t;
 }
 
-const bool kRegistered =
+const bool kRegisteredStressTriangulationPlanar =
     RegisterStressModule({"triangulation-planar", &StressPlanarTriangulation});
 
 }  // namespace
 
-}  // namespace certigeo::cli
+}  // namespace certigeo::cli::stress_triangulation_planar

@@ -17,4 +17,5 @@ target_link_libraries(certigeo_absolute_pose PUBLIC certigeo_sdp certigeo_proble
                       nlohmann_json::nlohmann_json
                       PRIVATE NLopt::nlopt)
 certigeo_warnings(certigeo_absolute_pose)
+certigeo_unity(certigeo_absolute_pose)
 certigeo_register_problem_library(certigeo_absolute_pose)

@@ -16,4 +16,5 @@ target_link_libraries(certigeo_relative_pose PUBLIC certigeo_sdp certigeo_proble
                       nlohmann_json::nlohmann_json
                       PRIVATE NLopt::nlopt opengv)
 certigeo_warnings(certigeo_relative_pose)
+certigeo_unity(certigeo_relative_pose)
 certigeo_register_problem_library(certigeo_relative_pose)

@@ -388,7 +388,7 @@ class OpenCells {
   size_t size_ = 0;
 };
 
-struct Evaluated {
+struct EvaluatedCell {
   int bound = -1;
   bool exact = true;  // false: only "above the threshold" is known; bound is a looser one
   int count = -1;  // consensus of the witness at the centres (when the bound beats the threshold)
@@ -407,7 +407,7 @@ class alignas(128) CellEvaluator {
   // The four children of `parent` (its square `split` = 0 or 1 halved), in child order; the
   // other view's terms are shared by all four.
   void EvaluateChildren(const Cell& parent, int split, int threshold, Cell children[4],
-                        Evaluated out[4]) {
+                        EvaluatedCell out[4]) {
     const Square& fixed_square = split == 0 ? parent.s2 : parent.s1;
     const Cap fixed_cap = SquareCap(fixed_square);
     const Frame fixed_frame(fixed_cap.centre);
@@ -439,12 +439,12 @@ class alignas(128) CellEvaluator {
   }
 
   // The exact bound of one cell (for a cell whose inherited bound went stale).
-  Evaluated EvaluateExactly(const Cell& cell, int threshold) {
+  EvaluatedCell EvaluateExactly(const Cell& cell, int threshold) {
     const Cap c1 = SquareCap(cell.s1), c2 = SquareCap(cell.s2);
     const Frame a(c1.centre), b(c2.centre);
     v1_.Compute(b1_, a, c1.radius, &c1.q);
     v2_.Compute(b2_, b, c2.radius, &c2.q);
-    Evaluated out = Evaluate(a, b, cell.bound, threshold, false);
+    EvaluatedCell out = Evaluate(a, b, cell.bound, threshold, false);
     out.r1 = c1.radius;
     out.r2 = c2.radius;
     return out;
@@ -452,9 +452,9 @@ class alignas(128) CellEvaluator {
 
   // Bound of the caps whose terms are in v1_, v2_ (frames a, b: their centres); with a witness
   // at the centres when the bound exceeds the threshold.
-  Evaluated Evaluate(const Frame& a, const Frame& b, int ceiling, int threshold,
+  EvaluatedCell Evaluate(const Frame& a, const Frame& b, int ceiling, int threshold,
                      bool allow_inexact = true) {
-    Evaluated out;
+    EvaluatedCell out;
     const int n = static_cast<int>(f1_.size());
     int always = 0;
     arcs_.Clear();
@@ -497,7 +497,7 @@ class alignas(128) CellEvaluator {
   // The exact arcs at the centres (slightly narrowed, so the theta found is strictly inside
   // them): a true essential matrix, counted with the InlierSet formula.  Skipped when even
   // their binned depth (arcs widened to AsinUpper, cheap) cannot beat the threshold.
-  void Witness(const Frame& a, const Frame& b, int threshold, Evaluated* out) {
+  void Witness(const Frame& a, const Frame& b, int threshold, EvaluatedCell* out) {
     const double eps = epsilon_ * (1.0 - 1e-9);
     const int n = static_cast<int>(f1_.size());
     int always = 0;
@@ -568,7 +568,7 @@ RelativePoseModel BestRotationForEpipoles(const RelativePoseData& data, const Ei
   CellEvaluator ev(f1, f2, data.epsilon);
   const Frame a(e1), b(e2);
   ev.SetCaps(a, 0.0, b, 0.0);
-  Evaluated out;
+  EvaluatedCell out;
   ev.Witness(a, b, -1, &out);
   *count = out.count;
   return ModelFromEpipoles(a, b, out.theta);
@@ -618,7 +618,7 @@ EpipoleSearchResult SearchEpipoles(const RelativePoseData& data,
   constexpr int kRebound = 2;
   std::vector<Cell> tasks, children;
   std::vector<int> splits;
-  std::vector<Evaluated> results;
+  std::vector<EvaluatedCell> results;
   std::vector<std::uint8_t> skipped;
   while (!open.empty() && open.top().bound > res.best_count) {
     if ((options.max_nodes > 0 && res.nodes >= options.max_nodes) ||
@@ -646,7 +646,7 @@ EpipoleSearchResult SearchEpipoles(const RelativePoseData& data,
     if (tasks.empty()) break;
     const size_t slots = 4 * tasks.size();
     children.assign(slots, Cell{});
-    results.assign(slots, Evaluated{});
+    results.assign(slots, EvaluatedCell{});
     skipped.assign(tasks.size(), 0);
     const int threshold = res.best_count;  // fixed per batch: deterministic for any threads
     // One task per index, on whichever thread is free (task costs vary a lot); each running
@@ -709,7 +709,7 @@ EpipoleSearchResult SearchEpipoles(const RelativePoseData& data,
   // Cells too small to split, re-bounded against the final incumbent (theirs may be stale).
   int open_max = -1;
   for (const Cell& c : too_small) {
-    const Evaluated e = evaluators[0].EvaluateExactly(c, res.best_count);
+    const EvaluatedCell e = evaluators[0].EvaluateExactly(c, res.best_count);
     open_max = std::max(open_max, e.bound);
   }
   CloseSearch(open_max, open.empty() ? -1 : open.top().bound, &res);

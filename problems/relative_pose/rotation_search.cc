@@ -30,7 +30,7 @@ struct Cube {
   }
 };
 
-struct Evaluated {
+struct EvaluatedCube {
   int bound = -1;  // -1: cube holds no rotation (outside the pi-ball) or violates `required`
   int count = -1;  // consensus of the witness at the centre
   RelativePoseModel witness;
@@ -43,8 +43,8 @@ class Searcher {
 
   // `incumbent`: cubes whose bound cannot exceed it need no witness, and cubes that exceed it
   // are split anyway, so the sweep may stop early (the parent's bound is then kept).
-  Evaluated Evaluate(const Cube& cube, int incumbent = -1) const {
-    Evaluated out;
+  EvaluatedCube Evaluate(const Cube& cube, int incumbent = -1) const {
+    EvaluatedCube out;
     // Every rotation has an angle-axis vector of norm <= pi: skip cubes entirely outside.
     const Eigen::Vector3d nearest = (cube.centre.cwiseAbs().array() - cube.half).max(0.0);
     if (nearest.norm() > std::numbers::pi) return out;
@@ -65,9 +65,9 @@ class Searcher {
   // With required matches the sphere problem becomes: max #bands containing t among points
   // inside every required band.  Duplicating each required band N+1 times makes a point outside
   // one of them lose to any point inside all of them; the count is then shifted back.
-  Evaluated EvaluateRequired(const Eigen::Matrix3d& R0, const std::vector<Eigen::Vector3d>& normals,
+  EvaluatedCube EvaluateRequired(const Eigen::Matrix3d& R0, const std::vector<Eigen::Vector3d>& normals,
                              double b) const {
-    Evaluated out;
+    EvaluatedCube out;
     const int n = data_.size();
     int nreq = 0;
     for (int i = 0; i < n; ++i) nreq += options_.required[i] ? 1 : 0;
@@ -149,7 +149,7 @@ RotationSearchResult SearchRotations(const RelativePoseData& data,
   int open_max = -1;  // largest bound of cubes left unresolved (too small to split)
   const int threads = std::max(1, options.num_threads);
   std::vector<Cube> batch;
-  std::vector<Evaluated> results;
+  std::vector<EvaluatedCube> results;
   while (!open.empty()) {
     if (open.top().bound <= res.best_count) break;  // max-heap: nothing left can improve
     const bool out_of_nodes = options.max_nodes > 0 && res.nodes >= options.max_nodes;
@@ -177,7 +177,7 @@ RotationSearchResult SearchRotations(const RelativePoseData& data,
         batch.push_back({c.centre + h * s, h, c.bound});
       }
     }
-    results.assign(batch.size(), Evaluated{});
+    results.assign(batch.size(), EvaluatedCube{});
     const int threshold = res.best_count;  // fixed per batch: deterministic for any threads
     // One cube costs O(N^2 log N): on large N a batch alone can outlast the time limit, so each
     // cube checks the clock; a cube not bounded in time keeps its parent's bound (valid).

@@ -14,4 +14,5 @@ target_link_libraries(certigeo_similarity PUBLIC certigeo_sdp certigeo_problem_c
                       nlohmann_json::nlohmann_json
                       PRIVATE NLopt::nlopt)
 certigeo_warnings(certigeo_similarity)
+certigeo_unity(certigeo_similarity)
 certigeo_register_problem_library(certigeo_similarity)

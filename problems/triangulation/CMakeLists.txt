@@ -7,4 +7,5 @@ target_link_libraries(certigeo_triangulation PUBLIC certigeo_sdp Eigen3::Eigen
                       nlohmann_json::nlohmann_json
                       PRIVATE NLopt::nlopt)
 certigeo_warnings(certigeo_triangulation)
+certigeo_unity(certigeo_triangulation)
 certigeo_register_problem_library(certigeo_triangulation)

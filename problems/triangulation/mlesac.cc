@@ -32,8 +32,8 @@ bool Residual(const TriangulationProblem& p, int i, const Eigen::Vector3d& X, Ei
   return true;
 }
 
-double SquaredError(const TriangulationProblem& p, const std::vector<int>& views,
-                    const Eigen::Vector3d& X) {
+double SumSquaredErrors(const TriangulationProblem& p, const std::vector<int>& views,
+                        const Eigen::Vector3d& X) {
   double sum = 0.0;
   for (int i : views) {
     Eigen::Vector2d r;
@@ -46,9 +46,9 @@ double SquaredError(const TriangulationProblem& p, const std::vector<int>& views
 
 /// Levenberg-Marquardt on the sum of squared reprojection errors of `views` (the paper's Eq. 5
 /// restricted to the inliers).  Only accepts steps that lower the error, so it never worsens X.
-Eigen::Vector3d RefineOnViews(const TriangulationProblem& p, const std::vector<int>& views,
-                              Eigen::Vector3d X) {
-  double err = SquaredError(p, views, X);
+Eigen::Vector3d LevenbergMarquardtOnViews(const TriangulationProblem& p,
+                                          const std::vector<int>& views, Eigen::Vector3d X) {
+  double err = SumSquaredErrors(p, views, X);
   if (!std::isfinite(err) || views.size() < 2) return X;
   double lambda = 1e-3;
   for (int it = 0; it < 50; ++it) {
@@ -68,7 +68,7 @@ Eigen::Vector3d RefineOnViews(const TriangulationProblem& p, const std::vector<i
       const Eigen::Vector3d step = A.ldlt().solve(-g);
       if (!step.allFinite()) return X;
       const Eigen::Vector3d trial = X + step;
-      const double trial_err = SquaredError(p, views, trial);
+      const double trial_err = SumSquaredErrors(p, views, trial);
       if (trial_err < err) {
         const double gain = err - trial_err;
         X = trial;
@@ -154,7 +154,7 @@ TriangulationResult TriangulateMlesac(const TriangulationProblem& problem,
   std::vector<int> inliers;
   TlsCost(problem, best, &inliers);
   if (options.refine && inliers.size() >= 2) {
-    const Eigen::Vector3d refined = RefineOnViews(problem, inliers, best);
+    const Eigen::Vector3d refined = LevenbergMarquardtOnViews(problem, inliers, best);
     const double refined_cost = TlsCost(problem, refined);
     if (refined_cost < best_cost) {
       best_cost = refined_cost;

@@ -15,18 +15,18 @@ namespace fs = std::filesystem;
 using certigeo::testing::CliOut;
 using certigeo::testing::RunCli;
 
-std::string Example() {
+std::string AbsolutePoseExample() {
   return (fs::path(CERTIGEO_SOURCE_DIR) / "data/absolute_pose/synthetic_n40_o45.json").string();
 }
 
-nlohmann::json ReadExample() {
-  std::ifstream in(Example());
+nlohmann::json ReadAbsolutePoseExample() {
+  std::ifstream in(AbsolutePoseExample());
   return nlohmann::json::parse(in);
 }
 
 // A small problem (the example's first 12 matches) keeps the option tests fast.
 std::string WriteSmall(const std::string& name, const nlohmann::json& edit = {}) {
-  nlohmann::json p = ReadExample();
+  nlohmann::json p = ReadAbsolutePoseExample();
   p.erase("truth");
   p["points"] = std::vector<nlohmann::json>(p["points"].begin(), p["points"].begin() + 12);
   p["pixels"] = std::vector<nlohmann::json>(p["pixels"].begin(), p["pixels"].begin() + 12);
@@ -37,10 +37,10 @@ std::string WriteSmall(const std::string& name, const nlohmann::json& edit = {})
 }
 
 TEST(CliAbsolutePose, JsonContractOnTheExample) {
-  const CliOut r = RunCli("solve " + Example() + " --json --threads 1");
+  const CliOut r = RunCli("solve " + AbsolutePoseExample() + " --json --threads 1");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
-  const auto problem = ReadExample();
+  const auto problem = ReadAbsolutePoseExample();
   EXPECT_EQ(j["kind"], "absolute_pose");
   EXPECT_EQ(j["status"], "optimal");
   EXPECT_EQ(j["num_inliers"], j["upper_bound"]);
@@ -119,7 +119,7 @@ TEST(CliAbsolutePose, BadInputExitsTwoWithTheField) {
     fs::remove(file);
   }
   // A non-numeric point names its index.
-  nlohmann::json p = ReadExample();
+  nlohmann::json p = ReadAbsolutePoseExample();
   p["points"][5] = {1, "x", 3};
   const fs::path path = fs::temp_directory_path() / "certigeo_abspose_bad_point.json";
   std::ofstream(path) << p.dump();
@@ -128,7 +128,7 @@ TEST(CliAbsolutePose, BadInputExitsTwoWithTheField) {
   EXPECT_NE(r.out.find("\"points\"[5]"), std::string::npos) << r.out;
   fs::remove(path);
   // Every world point in one place: no hypothesis sees the matches in front of the camera.
-  nlohmann::json same = ReadExample();
+  nlohmann::json same = ReadAbsolutePoseExample();
   for (auto& q : same["points"]) q = {1.0, 2.0, 3.0};
   const fs::path path2 = fs::temp_directory_path() / "certigeo_abspose_same.json";
   std::ofstream(path2) << same.dump();
@@ -140,7 +140,7 @@ TEST(CliAbsolutePose, BadInputExitsTwoWithTheField) {
 
 TEST(CliAbsolutePose, TimeLimitIsNotCertified) {
   // A tiny limit on the full example cannot finish the proof: exit 1, never "optimal".
-  const CliOut r = RunCli("solve " + Example() + " --json --time-limit 0.001");
+  const CliOut r = RunCli("solve " + AbsolutePoseExample() + " --json --time-limit 0.001");
   const auto j = nlohmann::json::parse(r.out);
   if (j["status"] != "optimal") {
     EXPECT_EQ(r.exit_code, 1) << r.out;

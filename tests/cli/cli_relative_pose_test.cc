@@ -15,12 +15,12 @@ namespace fs = std::filesystem;
 using certigeo::testing::CliOut;
 using certigeo::testing::RunCli;
 
-std::string Example() {
+std::string RelativePoseExample() {
   return (fs::path(CERTIGEO_SOURCE_DIR) / "data/relative_pose/synthetic_n8_o15.json").string();
 }
 
-nlohmann::json LoadExample() {
-  std::ifstream in(Example());
+nlohmann::json LoadRelativePoseExample() {
+  std::ifstream in(RelativePoseExample());
   return nlohmann::json::parse(in);
 }
 
@@ -31,10 +31,10 @@ std::string WriteTemp(const std::string& name, const nlohmann::json& j) {
 }
 
 TEST(CliRelativePose, JsonContractAndCertifiedExit) {
-  const CliOut r = RunCli("solve " + Example() + " --json --threads 1");
+  const CliOut r = RunCli("solve " + RelativePoseExample() + " --json --threads 1");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
-  const auto problem = LoadExample();
+  const auto problem = LoadRelativePoseExample();
   EXPECT_EQ(j["kind"], "relative_pose");
   EXPECT_EQ(j["status"], "optimal");
   EXPECT_EQ(j["num_inliers"], j["upper_bound"]);
@@ -88,13 +88,13 @@ TEST(CliRelativePose, JsonContractAndCertifiedExit) {
 }
 
 TEST(CliRelativePose, HumanSummary) {
-  const CliOut r = RunCli("solve " + Example() + " --threads 1");
+  const CliOut r = RunCli("solve " + RelativePoseExample() + " --threads 1");
   EXPECT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("proven maximum"), std::string::npos) << r.out;
 }
 
 TEST(CliRelativePose, TinyTimeLimitIsNotCertified) {
-  const CliOut r = RunCli("solve " + Example() + " --json --time-limit 1e-6");
+  const CliOut r = RunCli("solve " + RelativePoseExample() + " --json --time-limit 1e-6");
   // Either certified immediately (RANSAC + root) or honestly not: never a crash.
   ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.out;
   const auto out = nlohmann::json::parse(r.out);
@@ -105,7 +105,7 @@ TEST(CliRelativePose, TinyTimeLimitIsNotCertified) {
 }
 
 TEST(CliRelativePose, BadInputExitsTwo) {
-  nlohmann::json base = LoadExample();
+  nlohmann::json base = LoadRelativePoseExample();
   auto expect_bad = [](const std::string& file, const std::string& word) {
     const CliOut r = RunCli("solve " + file + " --json");
     EXPECT_EQ(r.exit_code, 2) << r.out;
@@ -127,7 +127,7 @@ TEST(CliRelativePose, BadInputExitsTwo) {
   nlohmann::json same = base;
   for (auto& p : same["pixels1"]) p = same["pixels1"][0];
   expect_bad(WriteTemp("rp_same.json", same), "identical");
-  expect_bad(Example() + " --export-sdpa /tmp/rp_root.dat-s", "not support");
+  expect_bad(RelativePoseExample() + " --export-sdpa /tmp/rp_root.dat-s", "not support");
 }
 
 }  // namespace

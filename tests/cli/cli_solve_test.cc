@@ -16,15 +16,15 @@ using certigeo::testing::CliOut;
 using certigeo::testing::RunCli;
 
 
-std::string Example() {
+std::string SimilarityExample() {
   return (fs::path(CERTIGEO_SOURCE_DIR) / "data/similarity/synthetic_n50_o75.json").string();
 }
 
 TEST(CliSolve, SimilarityJsonContract) {
-  const CliOut r = RunCli("solve " + Example() + " --json");
+  const CliOut r = RunCli("solve " + SimilarityExample() + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
-  std::ifstream in(Example());
+  std::ifstream in(SimilarityExample());
   const auto problem = nlohmann::json::parse(in);
   EXPECT_EQ(j["status"], "optimal");
   EXPECT_EQ(j["inliers"], problem["truth"]["inliers"]);
@@ -49,7 +49,7 @@ TEST(CliSolve, SimilarityJsonContract) {
 
 TEST(CliSolve, ExportsTheRootRelaxation) {
   const fs::path out = fs::temp_directory_path() / "certigeo_root.dat-s";
-  const CliOut r = RunCli("solve " + Example() + " --json --export-sdpa " + out.string());
+  const CliOut r = RunCli("solve " + SimilarityExample() + " --json --export-sdpa " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const CliOut s = RunCli("sdp " + out.string() + " --json");
   EXPECT_EQ(s.exit_code, 0) << s.out;

@@ -6,7 +6,8 @@
 # names file-specific spellings.  The solver (sdp/) stays file by file: it gains little, and
 # its object code does not depend on the batching.
 # -DCERTIGEO_UNITY_BUILD=OFF compiles file by file (one diagnostic context per file).
-option(CERTIGEO_UNITY_BUILD "Compile the problem modules, io, api, the CLI and the tests as unity builds" ON)
+option(CERTIGEO_UNITY_BUILD
+       "Compile the problem modules, io, api, the CLI and the tests as unity builds" ON)
 
 function(certigeo_unity target)
   if(CERTIGEO_UNITY_BUILD)

@@ -3,18 +3,20 @@
 //
 // A file in tools/ registers itself at static-initialization time:
 //
+//   namespace certigeo::cli::solve_my_kind {   // named after the file (see below)
 //   namespace {
 //   void PrintMyKind(const nlohmann::json& result);   // the human summary of `solve`
-//   const bool kRegisteredMyKind = certigeo::cli::RegisterSolveKind("my_kind", &PrintMyKind);
-//   }
+//   const bool kRegisteredMyKind = RegisterSolveKind("my_kind", &PrintMyKind);
+//   }  // namespace
+//   }  // namespace certigeo::cli::solve_my_kind
 //
 // Solving itself is not the CLI's business: every kind is solved by api::SolveProblem
 // (api/solve_problem.h), shared with `certigeo batch` and the Python package.
 //
 // tools/*.cc are compiled straight into the executable (not a static library), so these
 // registrations are never dropped by the linker.  They are compiled as a unity build
-// (cmake/certigeoUnity.cmake): names in a file's anonymous namespace need file-specific
-// spellings, as kRegisteredMyKind above.
+// (cmake/certigeoUnity.cmake), several files in one translation unit, so each file keeps its
+// internal names in a namespace of its own name.
 #pragma once
 
 #include <map>

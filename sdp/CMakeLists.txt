@@ -12,6 +12,7 @@ add_library(certigeo_sdp
   schur.cc
   newton.cc
   presolve.cc
+  extended_precision.cc
   svec.cc
   solver.cc
 )

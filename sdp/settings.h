@@ -19,6 +19,9 @@ struct Settings {
   int stall_iters = 8;                ///< stop after this many iterations without progress
   double divergence = 1e12;           ///< iterate norm treated as divergence (infeasibility test)
   bool verbose = false;               ///< print one line per iteration to stderr
+  /// After a numerical_error, re-solve small problems in 113-bit floating point and keep that
+  /// point when its (double-precision) certificate meets a tier (extended_precision.h).
+  bool extended_precision = true;
   /// Box on |y_i| known to the caller (0 = unknown).  Used to make the safe bound valid even when
   /// the standard-form residual cannot be repaired exactly.
   double y_bound = 0.0;

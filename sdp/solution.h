@@ -87,6 +87,9 @@ struct Solution {
   Certificate cert;
   int iterations = 0;           ///< interior-point iterations, over all runs
   int restarts = 0;             ///< runs restarted with a more conservative strategy (docs/sdp.md)
+  /// The point comes from the 113-bit re-solve run after a numerical_error (its certificate is
+  /// still computed and checked in double, like every other).
+  bool extended_precision = false;
   Timings time;
   std::string message;          ///< human-readable reason for the status
 };

@@ -12,6 +12,7 @@
 #include "sdp/certificate.h"
 #include "sdp/compiled_problem.h"
 #include "sdp/dense_la.h"
+#include "sdp/extended_precision.h"
 #include "sdp/ipm_state.h"
 #include "sdp/presolve.h"
 
@@ -109,6 +110,8 @@ struct Solver::Impl {
   bool DualInfeasibleRay(const Measures& me, double* residual);
   Solution Run(const Strategy& strategy, double time_limit_s);
   Solution RunWithRestarts();
+  // After a numerical_error: the extended-precision re-solve, adopted when certified.
+  void ResolveInExtendedPrecision(Solution* sol);
 };
 
 void Solver::Impl::InitialPoint() {
@@ -601,7 +604,90 @@ Solution Solver::Solve() {
       impl_->Prepare();
     }
   }
+  if (sol.status == Status::NumericalError && impl_->settings.extended_precision) {
+    impl_->ResolveInExtendedPrecision(&sol);
+  }
   return sol;
+}
+
+void Solver::Impl::ResolveInExtendedPrecision(Solution* sol) {
+  const auto start = Clock::now();
+  const ConicProblem& solved = presolved ? reduced : *problem;
+  std::string why_not;
+  if (!internal::ExtendedPrecisionApplies(solved, &why_not)) {
+    sol->message += " (no extended-precision re-solve: " + why_not + ")";
+    return;
+  }
+  double limit = settings.time_limit_s;
+  if (limit > 0.0) {
+    limit -= sol->time.solve_s;
+    if (limit <= 0.0) return;
+  }
+  const internal::ExtendedPrecisionResult r =
+      internal::SolveExtendedPrecision(solved, settings, limit);
+  sol->iterations += r.iterations;
+
+  // Each point is judged in double, from the data alone, like the main solve's.  The best
+  // tier wins, then the smallest certified max(gap, residuals), as in the main solve.  Every
+  // point's proven upper bound counts: an earlier iterate lies further inside the cone, so its
+  // bound survives the rounding of Z(y) better (hinf13's y grows to ~3e8).
+  Solution best;
+  double best_merit = std::numeric_limits<double>::infinity();
+  const internal::ExtendedPrecisionPoint* best_point = nullptr;
+  for (const internal::ExtendedPrecisionPoint& point : r.points) {
+    Solution ext;
+    ext.y = ToFullVariables(point.y);
+    ext.X = point.X;
+    std::vector<Eigen::VectorXd> candidates;  // earlier iterates, newest first
+    for (const int back : {1, 2, 3, 4, 6, 8, 12, 16, 24, 32}) {
+      if (point.iteration - back < 0) break;
+      candidates.push_back(ToFullVariables(r.history_y[static_cast<size_t>(point.iteration - back)]));
+    }
+    ext.cert = ComputeCertificate(*problem, ext.y, ext.X, settings.y_bound, &candidates);
+    KeepLowerUpperBound(ext.cert, sol);  // every proven upper bound holds, whatever the tier
+    for (const Status tier : {Status::Solved, Status::AlmostSolved}) {
+      ext.status = tier;
+      std::string why;
+      if (!VerifyCertificate(*problem, ext, settings, &why)) continue;
+      const double merit =
+          std::max({ext.cert.gap_rel, ext.cert.res_primal, ext.cert.res_dual});
+      const bool better_tier =
+          best_point == nullptr || (tier == Status::Solved && best.status != Status::Solved);
+      const bool same_tier = best_point != nullptr && tier == best.status;
+      if (better_tier || (same_tier && merit < best_merit)) {
+        best = ext;
+        best_merit = merit;
+        best_point = &point;
+      }
+      break;
+    }
+  }
+  sol->time.solve_s += Seconds(start);
+  if (best_point == nullptr) {
+    char measures[160];
+    const double g = r.points.empty() ? std::nan("") : r.points[0].gap_rel;
+    std::snprintf(measures, sizeof(measures), "a gap of %.1e after %d iterations", g, r.iterations);
+    sol->message += std::string(" (the extended-precision re-solve reached ") + measures +
+                    ", and no tier certified: " + r.stop_reason + ")";
+    return;
+  }
+  best.Z = BlockMatrix::Zeros(problem->cones);
+  for (int i = 0; i < problem->num_vars(); ++i) {
+    AddTo(problem->cones, problem->A[static_cast<size_t>(i)], best.y[i], &best.Z);
+  }
+  AddTo(problem->cones, problem->A0, -1.0, &best.Z);
+  best.iterations = sol->iterations;
+  best.restarts = sol->restarts;
+  best.time = sol->time;
+  best.extended_precision = true;
+  char measures[200];
+  std::snprintf(measures, sizeof(measures), "iterate %d of %d, gap %.1e, residuals %.1e and %.1e",
+                best_point->iteration, r.iterations, best.cert.gap_rel, best.cert.res_primal,
+                best.cert.res_dual);
+  best.message = std::string(ToString(best.status)) + " by the extended-precision re-solve (" +
+                 measures + ") after the double-precision solve ended: " + sol->message;
+  KeepLowerUpperBound(sol->cert, &best);
+  *sol = std::move(best);
 }
 
 Solution Solve(const ConicProblem& problem, const Settings& settings) {

@@ -21,6 +21,7 @@
 #include <gtest/gtest.h>
 
 #include "sdp/certificate.h"
+#include "sdp/extended_precision.h"
 #include "sdp/sdpa_io.h"
 #include "sdp/solver.h"
 
@@ -79,8 +80,9 @@ double PrintedPrecision(const Published& p) {
 
 
 // Problems on which the solver is known to fall short of the target (see docs/sdp.md):
-// hinf13 and hinf15 end in numerical_error (CSDP ends them with a 5e-3 gap and "stuck"), and
-// their published values lie above a certified feasible point (Hinf13/15PublishedValueIs-
+// hinf13 and hinf15, whose double-precision solve ends in numerical_error (CSDP ends them with a
+// 5e-3 gap and "stuck") and which the extended-precision re-solve certifies almost_solved, and
+// whose published values lie above a certified feasible point (Hinf13/15PublishedValueIs-
 // AboveAFeasiblePoint); and three more published hinf values disagree with both certigeo and
 // CSDP: hinf5 (3.63e+02 lies above a feasible point, Hinf5PublishedValueIsAboveAFeasiblePoint),
 // hinf6 (4.490e+02, both solvers end at 448.94, 1.3e-4 below) and hinf12 (2e-1, both end below
@@ -278,10 +280,11 @@ TEST(SdplibInfeasible, ReportedWithCertificate) {
 // sum y_i F_i - F_0 is positive definite by more than a worst-case bound on the round-off of
 // forming it), so the minimum is at most c'y, below the range the printed value allows:
 //   hinf5:  c'y ~ 362.29, while 3.63e+02 puts it in [362.5, 363.5) (CSDP ends at 362.30 / 362.44);
-//   hinf13: c'y ~ 44.86, while 4.6e+01 puts it in [45.5, 46.5);
-//   hinf15: c'y ~ 24.45, while 2.5e+01 puts it in [24.5, 25.5).
-// The witness is the lowest-objective iterate the runs passed (blended with 1% of another
-// witness for hinf15); hinf13 and hinf15 end in numerical_error, hinf5 almost_solved.  The
+//   hinf13: c'y ~ 44.40, while 4.6e+01 puts it in [45.5, 46.5);
+//   hinf15: c'y ~ 24.01, while 2.5e+01 puts it in [24.5, 25.5).
+// The witness is the lowest-objective iterate the runs passed; for hinf13 and hinf15 an
+// iterate of the extended-precision re-solve (44.86 and 24.45 from the double-precision runs
+// alone, ExtendedPrecisionResolveCertifiesHinf13And15 below).  The
 // check fails if the solver stops returning such a point.  (hinf12 cannot be checked this way:
 // its |y| grows past 1e10 and the round-off bound exceeds Z's smallest eigenvalue.)
 void ExpectFeasiblePointBelow(const std::string& name, double below, double above) {
@@ -371,6 +374,40 @@ TEST(SdplibHinf, Hinf13PublishedValueIsAboveAFeasiblePoint) {
 
 TEST(SdplibHinf, Hinf15PublishedValueIsAboveAFeasiblePoint) {
   ExpectFeasiblePointBelow("hinf15", 24.5, 23.0);
+}
+
+// hinf13 and hinf15 have no interior near their optimum: the double-precision solve runs out of
+// digits at a gap of ~1e-2 (numerical_error, as CSDP's "stuck"), and the 113-bit re-solve
+// (sdp/extended_precision.h) reaches a point whose certificate, computed and verified in double
+// like every other, meets the almost_solved tier.  Its safe bounds bracket the claimed value,
+// and its upper bound improves on the double-precision runs' own.
+TEST(SdplibHinf, ExtendedPrecisionResolveCertifiesHinf13And15) {
+  if (!internal::HaveExtendedPrecision()) GTEST_SKIP() << "no 113-bit type in this build";
+  int found = 0;
+  for (const std::string name : {"hinf13", "hinf15"}) {
+    const auto problem = ReadIfPresent(name);
+    if (!problem) continue;
+    ++found;
+    Settings plain;
+    plain.extended_precision = false;
+    const Solution before = Solve(*problem, plain);
+    EXPECT_EQ(before.status, Status::NumericalError) << name << ": " << before.message;
+    EXPECT_FALSE(before.extended_precision);
+
+    const Settings settings;
+    const Solution sol = Solve(*problem, settings);
+    ASSERT_TRUE(IsOptimal(sol.status)) << name << ": " << sol.message;
+    EXPECT_TRUE(sol.extended_precision) << name;
+    EXPECT_NE(sol.message.find("extended-precision"), std::string::npos) << sol.message;
+    std::string why;
+    EXPECT_TRUE(VerifyCertificate(*problem, sol, settings, &why)) << name << ": " << why;
+    EXPECT_LE(sol.cert.safe_lower_bound, sol.cert.primal_obj) << name;
+    EXPECT_LE(sol.cert.safe_lower_bound, sol.cert.safe_upper_bound) << name;
+    EXPECT_GE(sol.cert.safe_upper_bound, sol.cert.primal_obj) << name;
+    EXPECT_LT(sol.cert.safe_upper_bound, before.cert.safe_upper_bound) << name;
+    EXPECT_GE(sol.iterations, before.iterations) << "the re-solve's iterations are counted";
+  }
+  if (found == 0) GTEST_SKIP() << "SDPLIB data not found at " << kDir;
 }
 
 }  // namespace

@@ -48,6 +48,7 @@ nlohmann::json SdpResultJson(const sdp::ConicProblem& problem, const sdp::Soluti
   if (!verified) j["certificate_note"] = verify_note;
   j["iterations"] = solution.iterations;
   j["restarts"] = solution.restarts;
+  j["extended_precision"] = solution.extended_precision;
   j["solve_time_s"] = solution.time.solve_s;
   j["setup_time_s"] = solution.time.setup_s;
   j["num_vars"] = problem.num_vars();

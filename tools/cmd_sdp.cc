@@ -35,8 +35,8 @@ void PrintHuman(const sdp::Solution& sol, bool verified, const std::string& note
     restarts = " (" + std::to_string(sol.restarts) +
                (sol.restarts == 1 ? " restart)" : " restarts)");
   }
-  std::printf("iterations        %d in %.4f s%s\n", sol.iterations, sol.time.solve_s,
-              restarts.c_str());
+  std::printf("iterations        %d in %.4f s%s%s\n", sol.iterations, sol.time.solve_s,
+              restarts.c_str(), sol.extended_precision ? ", point from the 113-bit re-solve" : "");
   std::printf("certificate       %s%s%s\n", verified ? "verified" : "NOT verified",
               verified ? "" : ": ", verified ? "" : note.c_str());
 }
@@ -72,6 +72,8 @@ void RegisterSdpCommand(CLI::App* app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--tol-feas", args->settings.tol_feas, "relative feasibility tolerance")
       ->capture_default_str();
+  cmd->add_flag("!--no-extended-precision", args->settings.extended_precision,
+                "after a numerical_error, do not re-solve in 113-bit floating point");
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });
 }
 

@@ -87,22 +87,43 @@ TEST(CliSdp, RunsWithTheBetterBlasKernelsWhenOpenBlasFellBack) {
 }
 
 // A stalled solve claims nothing (exit 1, numerical_error) yet still proves an upper bound:
-// hinf15's lowest-objective iterate, blended with 1% of another witness, is LMI-feasible at
-// ~24.45, below the range [24.5, 25.5) that SDPLIB's 2.5e+01 allows (sdplib_test.cc re-checks
-// it).  Which witness proves it depends on round-off; that one does is what is checked.
+// without the extended-precision re-solve, hinf15's lowest-objective iterate, blended with 1% of
+// another witness, is LMI-feasible at ~24.45, below the range [24.5, 25.5) that SDPLIB's
+// 2.5e+01 allows (sdplib_test.cc re-checks it).  Which witness proves it depends on round-off;
+// that one does is what is checked.
 TEST(CliSdp, StalledSolveReportsItsBestProvenUpperBound) {
   const fs::path file = fs::path(CERTIGEO_SHARED_DATA_DIR) / "sdplib" / "hinf15.dat-s";
   if (!fs::exists(file)) GTEST_SKIP() << "SDPLIB data not found at " << file;
-  const CliOut r = RunCli("sdp " + file.string() + " --json");
+  const CliOut r = RunCli("sdp " + file.string() + " --json --no-extended-precision");
   EXPECT_EQ(r.exit_code, 1) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["status"], "numerical_error");
+  EXPECT_FALSE(j["extended_precision"].get<bool>());
   EXPECT_FALSE(j["certificate_verified"].get<bool>());
   ASSERT_TRUE(j["safe_upper_bound"].is_number());
   EXPECT_LT(j["safe_upper_bound"].get<double>(), 24.5);
   EXPECT_LT(j["safe_upper_bound"].get<double>(), j["primal_objective"].get<double>());
   const std::string witness = j["safe_upper_bound_witness"].get<std::string>();
   EXPECT_TRUE(witness == "blended_iterate" || witness == "earlier_iterate") << witness;
+}
+
+// By default the stalled hinf15 solve is followed by the 113-bit re-solve, whose point is
+// certified almost_solved (exit 0) and says where it came from.
+TEST(CliSdp, ExtendedPrecisionResolveIsReported) {
+  const fs::path file = fs::path(CERTIGEO_SHARED_DATA_DIR) / "sdplib" / "hinf15.dat-s";
+  if (!fs::exists(file)) GTEST_SKIP() << "SDPLIB data not found at " << file;
+  const CliOut r = RunCli("sdp " + file.string() + " --json");
+  const auto j = nlohmann::json::parse(r.out);
+  if (j["message"].get<std::string>().find("no 113-bit") != std::string::npos) {
+    GTEST_SKIP() << "no 113-bit floating-point type in this build";
+  }
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(j["status"], "almost_solved");
+  EXPECT_TRUE(j["extended_precision"].get<bool>());
+  EXPECT_TRUE(j["certificate_verified"].get<bool>());
+  EXPECT_LT(j["safe_upper_bound"].get<double>(), 24.5);
+  const CliOut human = RunCli("sdp " + file.string());
+  EXPECT_NE(human.out.find("113-bit re-solve"), std::string::npos) << human.out;
 }
 
 TEST(CliSdp, InfeasibleProblemsAreCertifiedAnswers) {

@@ -23,6 +23,7 @@
 #include "tools/bench_report.h"
 #include "bench/sdp_generators.h"
 #include "sdp/blas.h"
+#include "sdp/certificate.h"
 #include "sdp/sdpa_io.h"
 #include "sdp/solver.h"
 #include "tools/commands.h"
@@ -64,6 +65,9 @@ struct Row {
   int cg_iters = 0;
   std::string cg_status;
   double cg_obj = 0.0;
+  bool cg_verified = false;  // VerifyCertificate on the last timed run
+  double cg_lower = -std::numeric_limits<double>::infinity();  // its safe bounds
+  double cg_upper = std::numeric_limits<double>::infinity();
   bool has_csdp = false;
   double csdp_time = 0.0;
   int csdp_iters = -1;
@@ -205,6 +209,12 @@ Row RunOne(const BenchProblem& bp, int repeat, const std::string& csdp, const fs
       row.cg_iters = sol.iterations;
       row.cg_status = sdp::ToString(sol.status);
       row.cg_obj = sol.cert.primal_obj;
+      if (r == 0) {  // outside the timing; once is enough (the solve is deterministic)
+        std::string why;
+        row.cg_verified = sdp::VerifyCertificate(bp.problem, sol, settings, &why);
+        row.cg_lower = sol.cert.safe_lower_bound;
+        row.cg_upper = sol.cert.safe_upper_bound;
+      }
       cg_big = r == 0 && cg_t.back() > kBigProblemSeconds;
     }
     if (row.has_csdp && !cs_big) {
@@ -243,15 +253,34 @@ double Ratio(const Row& r) { return r.has_csdp ? r.cg_time / r.csdp_time : std::
 /// hinf answers carry only 2-4 digits, hence the loose 1e-3.
 constexpr double kAgreeTol = 1e-3;
 
+/// A reference value that lies outside the interval certigeo's safe bounds prove for the
+/// optimum, by more than kAgreeTol, cannot be the optimum (the bounds are proofs checked from
+/// the data, docs/sdp.md): SDPLIB hinf13/hinf15, where CSDP stalls and the table is wrong.
+bool Disproved(const Row& r, double ref) {
+  const double slack = kAgreeTol * std::max(1.0, std::abs(ref));
+  return ref > r.cg_upper + slack || ref < r.cg_lower - slack;
+}
+
 /// certigeo ended optimal (solved or almost_solved) and its objective agrees with CSDP or the
 /// published value (whichever is closer) to kAgreeTol; with neither reference, status only.
-bool Correct(const Row& r) {
+/// Also correct: a verified certificate whose safe bounds disprove every reference
+/// (CorrectAgainstDisprovedReferences).
+bool AgreesWithAReference(const Row& r) {
   if (r.cg_status != "solved" && r.cg_status != "almost_solved") return false;
   double best = std::numeric_limits<double>::infinity();
   if (r.csdp_obj) best = std::min(best, RelDiff(r.cg_obj, *r.csdp_obj));
   if (r.published) best = std::min(best, RelDiff(r.cg_obj, *r.published));
   return !std::isfinite(best) || best <= kAgreeTol;
 }
+
+bool CorrectAgainstDisprovedReferences(const Row& r) {
+  if (r.cg_status != "solved" && r.cg_status != "almost_solved") return false;
+  if (!r.cg_verified || (!r.csdp_obj && !r.published)) return false;
+  if (r.cg_obj < r.cg_lower || r.cg_obj > r.cg_upper) return false;
+  return (!r.csdp_obj || Disproved(r, *r.csdp_obj)) && (!r.published || Disproved(r, *r.published));
+}
+
+bool Correct(const Row& r) { return AgreesWithAReference(r) || CorrectAgainstDisprovedReferences(r); }
 
 struct Trivial {
   double reused_us = 0.0, oneshot_us = 0.0;
@@ -342,13 +371,16 @@ std::string Markdown(const std::vector<Row>& rows, const std::vector<GroupSummar
     o << (r.published ? Fmt("%.1e", RelDiff(r.cg_obj, *r.published)) : "-") << " | "
       << (r.published && r.csdp_obj ? Fmt("%.1e", RelDiff(*r.csdp_obj, *r.published)) : "-")
       << " | "
-      << Fmt("%.3f", Ratio(r)) << " | " << (Correct(r) ? "yes" : "NO") << " |\n";
+      << Fmt("%.3f", Ratio(r)) << " | "
+      << (AgreesWithAReference(r) ? "yes" : Correct(r) ? "yes (refs disproved)" : "NO") << " |\n";
   }
   o << "\n";
   if (!sums.empty()) {
     o << "Median certigeo/csdp time ratio per group (target: ratio <= target and every answer "
          "correct, i.e. optimal status and objective within "
-      << Fmt("%.0e", kAgreeTol) << " of csdp or the published value):\n\n";
+      << Fmt("%.0e", kAgreeTol)
+      << " of csdp or the published value, or a verified certificate whose safe bounds exclude "
+         "both by more than that: \"refs disproved\"):\n\n";
     o << "| group | problems | median ratio | median ratio (correct only) | wrong answers | target "
          "| verdict |\n|---|---:|---:|---:|---:|---:|---|\n";
     for (const auto& s : sums) {
@@ -401,6 +433,8 @@ nlohmann::json Json(const std::vector<Row>& rows, const std::vector<GroupSummary
     }
     if (r.published) x["published_objective"] = *r.published;
     x["correct"] = Correct(r);
+    x["references_disproved"] = !AgreesWithAReference(r) && Correct(r);
+    x["certificate_verified"] = r.cg_verified;
     j["rows"].push_back(x);
   }
   for (const auto& s : sums)

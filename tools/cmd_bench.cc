@@ -435,6 +435,11 @@ nlohmann::json Json(const std::vector<Row>& rows, const std::vector<GroupSummary
     x["correct"] = Correct(r);
     x["references_disproved"] = !AgreesWithAReference(r) && Correct(r);
     x["certificate_verified"] = r.cg_verified;
+    // null when no bound was proven (JSON has no infinity)
+    x["certigeo_safe_lower_bound"] =
+        std::isfinite(r.cg_lower) ? nlohmann::json(r.cg_lower) : nlohmann::json();
+    x["certigeo_safe_upper_bound"] =
+        std::isfinite(r.cg_upper) ? nlohmann::json(r.cg_upper) : nlohmann::json();
     j["rows"].push_back(x);
   }
   for (const auto& s : sums)

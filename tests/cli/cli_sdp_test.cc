@@ -1,4 +1,5 @@
 // `certigeo sdp` end to end: JSON contract, exit codes, errors on bad files.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -84,6 +85,43 @@ TEST(CliSdp, RunsWithTheBetterBlasKernelsWhenOpenBlasFellBack) {
   ASSERT_EQ(without.exit_code, 0) << without.out;
   EXPECT_NE(without.out.find("BLAS: OpenBLAS, " + loaded + " kernels"), std::string::npos)
       << without.out;
+}
+
+// `bench sdp` counts a row correct against references it disproves: hinf13's verified safe
+// bounds exclude the published 4.6e+01 (and CSDP's stalled 44.81, when csdp is installed).  The
+// rule is checked from the row's own fields; trivial1x1, which agrees with both references,
+// must not be marked so.
+TEST(CliSdp, BenchCountsARowCorrectWhenItsCertificateDisprovesTheReferences) {
+  const fs::path dir = fs::path(CERTIGEO_SHARED_DATA_DIR) / "sdplib";
+  if (!fs::exists(dir / "hinf13.dat-s")) GTEST_SKIP() << "SDPLIB data not found at " << dir;
+  const CliOut r = RunCli("bench sdp --sdplib " + dir.string() +
+                          " --problems hinf13,trivial1x1 --repeat 1 --trivial-solves 10 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  ASSERT_EQ(j["rows"].size(), 2u) << r.out;
+  for (const auto& row : j["rows"]) {
+    const std::string name = row["problem"].get<std::string>();
+    EXPECT_TRUE(row["correct"].get<bool>()) << name;
+    EXPECT_TRUE(row["certificate_verified"].get<bool>()) << name;
+    if (name == "trivial1x1") {
+      EXPECT_FALSE(row["references_disproved"].get<bool>());
+      continue;
+    }
+    ASSERT_EQ(name, "hinf13");
+    EXPECT_TRUE(row["references_disproved"].get<bool>());
+    EXPECT_EQ(row["certigeo_status"], "almost_solved");
+    const double lo = row["certigeo_safe_lower_bound"].get<double>();
+    const double hi = row["certigeo_safe_upper_bound"].get<double>();
+    const double obj = row["certigeo_objective"].get<double>();
+    EXPECT_LE(lo, obj);
+    EXPECT_LE(obj, hi);
+    // Disproved by more than the bench's 1e-3 agreement tolerance.
+    EXPECT_GT(row["published_objective"].get<double>(), hi * (1.0 + 1e-3));
+    if (row.contains("csdp_objective") && row["csdp_objective"].is_number()) {
+      const double csdp = row["csdp_objective"].get<double>();
+      EXPECT_TRUE(csdp > hi + 1e-3 * csdp || csdp < lo - 1e-3 * std::abs(csdp)) << csdp;
+    }
+  }
 }
 
 // A stalled solve claims nothing (exit 1, numerical_error) yet still proves an upper bound:

@@ -36,12 +36,15 @@ bool IsFinite(Real x) { return x == x && x - x == x - x; }
 Real Abs(Real x) { return x < 0 ? -x : x; }
 
 // Newton's iteration from the double square root: each step doubles the correct bits
-// (53 -> 106 -> 113).  Arguments outside double's range are scaled by even powers of ten first.
+// (53 -> 106 -> 113).  Arguments outside double's range are scaled by even powers of two first
+// (exact, unlike powers of ten, whose doubles are not exact squares of each other).
 Real Sqrt(Real x) {
   if (!(x > 0)) return x == 0 ? Real(0) : Real(std::numeric_limits<double>::quiet_NaN());
+  const Real big = static_cast<Real>(std::ldexp(1.0, 600));
+  const Real half = static_cast<Real>(std::ldexp(1.0, 300));  // sqrt(big)
   Real scale = 1;
-  while (x > Real(1e300)) { x /= Real(1e200); scale *= Real(1e100); }
-  while (x < Real(1e-300)) { x *= Real(1e200); scale /= Real(1e100); }
+  while (x > Real(1e300)) { x /= big; scale *= half; }
+  while (x < Real(1e-300)) { x *= big; scale /= half; }
   Real r = std::sqrt(ToDouble(x));
   for (int k = 0; k < 3; ++k) r = (r + x / r) / 2;
   return r * scale;

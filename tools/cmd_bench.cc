@@ -65,7 +65,7 @@ struct Row {
   int cg_iters = 0;
   std::string cg_status;
   double cg_obj = 0.0;
-  bool cg_verified = false;  // VerifyCertificate on the last timed run
+  bool cg_verified = false;  // VerifyCertificate on the first run (the solve is deterministic)
   double cg_lower = -std::numeric_limits<double>::infinity();  // its safe bounds
   double cg_upper = std::numeric_limits<double>::infinity();
   bool has_csdp = false;

@@ -33,13 +33,6 @@ double PsdEigRoundoff(const Cone& cone, const Eigen::MatrixXd& B) {
 // 1 + ||X_k||_F, that the lower bound accepts.
 constexpr double kShiftWithoutYBound = 1e-8;
 
-BlockMatrix ZFromY(const ConicProblem& p, const Eigen::VectorXd& y) {
-  BlockMatrix Z = BlockMatrix::Zeros(p.cones);
-  AddTo(p.cones, p.A0, -1.0, &Z);
-  for (int i = 0; i < p.num_vars(); ++i) AddTo(p.cones, p.A[i], y[i], &Z);
-  return Z;
-}
-
 Eigen::VectorXd Forward(const ConicProblem& p, const BlockMatrix& X) {
   Eigen::VectorXd out(p.num_vars());
   for (int i = 0; i < p.num_vars(); ++i) out[i] = Inner(p.cones, p.A[i], X);
@@ -97,7 +90,7 @@ double Gamma(double t) {
   return te / (1.0 - te);
 }
 
-// Z(y) = sum y_i A_i - A0 as it is computed (ZFromY), and what rounding can hide in it: per
+// Z(y) = sum y_i A_i - A0 as it is computed (LmiSlack), and what rounding can hide in it: per
 // block the entrywise |A0| + sum |y_i| |A_i| and the number of terms an entry may sum.
 struct ZWithError {
   BlockMatrix Z, abs;
@@ -106,7 +99,7 @@ struct ZWithError {
 
 ZWithError ZFromYWithError(const ConicProblem& p, const Eigen::VectorXd& y) {
   ZWithError out;
-  out.Z = ZFromY(p, y);
+  out.Z = LmiSlack(p, y);
   out.abs = BlockMatrix::Zeros(p.cones);
   out.terms.assign(p.cones.size(), 1.0);  // the A0 term
   auto add_abs = [&](const SparseBlockMatrix& S, double w) {

@@ -437,6 +437,11 @@ ExtendedPrecisionResult SolveExtendedPrecision(const ConicProblem& problem,
     all.push_back(std::move(p));
   };
 
+  Point a0 = ZerosLike(x);  // A0 as a dense point (the loop's dual objective and dZ)
+  for (size_t k = 0; k < a0.size(); ++k) {
+    if (d.a0[k]) AddEntries(*d.a0[k], Real(1), &a0[k]);
+  }
+
   out.stop_reason = "iteration limit";
   for (int it = 0;; ++it) {
     // Residuals: Rd = sum y_i A_i - A0 - Z (the slack's definition), rp = c - A(X).
@@ -448,10 +453,6 @@ ExtendedPrecisionResult SolveExtendedPrecision(const ConicProblem& problem,
     for (size_t i = 0; i < m; ++i) {
       rp[i] = d.c[i] - ax[i];
       pobj += d.c[i] * y[i];
-    }
-    Point a0 = ZerosLike(x);
-    for (size_t k = 0; k < a0.size(); ++k) {
-      if (d.a0[k]) AddEntries(*d.a0[k], Real(1), &a0[k]);
     }
     const Real dobj = Dot(a0, x);
     Measures me;

@@ -214,4 +214,11 @@ void AddTo(const std::vector<Cone>& cones, const SparseBlockMatrix& S, double al
   }
 }
 
+BlockMatrix LmiSlack(const ConicProblem& problem, const Eigen::VectorXd& y) {
+  BlockMatrix Z = BlockMatrix::Zeros(problem.cones);
+  AddTo(problem.cones, problem.A0, -1.0, &Z);
+  for (int i = 0; i < problem.num_vars(); ++i) AddTo(problem.cones, problem.A[i], y[i], &Z);
+  return Z;
+}
+
 }  // namespace certigeo::sdp

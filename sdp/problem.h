@@ -99,5 +99,7 @@ struct BlockMatrix {
 double Inner(const std::vector<Cone>& cones, const SparseBlockMatrix& S, const BlockMatrix& D);
 /// Adds alpha * S into D (both triangles of PSD blocks).
 void AddTo(const std::vector<Cone>& cones, const SparseBlockMatrix& S, double alpha, BlockMatrix* D);
+/// The LMI slack Z(y) = sum_i y_i A_i - A0 (A0 added first, then the A_i in order).
+BlockMatrix LmiSlack(const ConicProblem& problem, const Eigen::VectorXd& y);
 
 }  // namespace certigeo::sdp

@@ -671,11 +671,7 @@ void Solver::Impl::ResolveInExtendedPrecision(Solution* sol) {
                     ", and no tier certified: " + r.stop_reason + ")";
     return;
   }
-  best.Z = BlockMatrix::Zeros(problem->cones);
-  for (int i = 0; i < problem->num_vars(); ++i) {
-    AddTo(problem->cones, problem->A[static_cast<size_t>(i)], best.y[i], &best.Z);
-  }
-  AddTo(problem->cones, problem->A0, -1.0, &best.Z);
+  best.Z = LmiSlack(*problem, best.y);
   best.iterations = sol->iterations;
   best.restarts = sol->restarts;
   best.time = sol->time;

@@ -14,8 +14,9 @@ add_library(certigeo_sdp
   presolve.cc
   extended_precision.cc
   svec.cc
+  thread_team.cc
   solver.cc
 )
 certigeo_library(certigeo_sdp)
-target_link_libraries(certigeo_sdp PUBLIC Eigen3::Eigen PRIVATE LAPACK::LAPACK)
+target_link_libraries(certigeo_sdp PUBLIC Eigen3::Eigen Threads::Threads PRIVATE LAPACK::LAPACK)
 certigeo_warnings(certigeo_sdp)

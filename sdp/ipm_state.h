@@ -9,6 +9,7 @@
 #include "sdp/compiled_problem.h"
 #include "sdp/cones.h"
 #include "sdp/lanczos.h"
+#include "sdp/thread_team.h"
 
 namespace certigeo::sdp::internal {
 
@@ -39,6 +40,8 @@ struct BlockScaling {
   double step_lo_x = 0.0, step_lo_z = 0.0;  // MaxSteps: lower bounds of the block's steps
   Eigen::MatrixXd sub, tmp;                 // Schur scratch for vector cones
   Eigen::MatrixXd schur_u, schur_b, schur_s;  // PSD, factored_schur: AddPsdSchurFactored scratch
+  // PSD, AddPsdSchur split over a thread team: two n x n scratch matrices per helper thread.
+  std::vector<Eigen::MatrixXd> team_work;
   Eigen::VectorXd v1, v2, v3;               // SOC scratch
 };
 
@@ -77,6 +80,7 @@ struct IpmState {
   BlockMatrix op_in, op_out;
   double rho = 1.0;
   std::vector<int> zero_offset;   // per block: first row in the stacked zero rows, or -1
+  ThreadTeam* team = nullptr;     // helpers for the large kernels (owned by the Solver), or none
 
   void Allocate(const CompiledProblem& cp);
 };

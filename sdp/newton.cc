@@ -55,6 +55,9 @@ double DoubleSchurCost(const CompiledProblem& cp) {
   for (const auto& b : cp.blocks) cost += b.schur_flops;
   return cost;
 }
+// Blocks with this many coefficients split AddPsdSchur over the thread team (when the solve
+// has one): below, a part is too short to pay for waking the helpers.
+constexpr size_t kTeamSchurMinCoefs = 256;
 // The long double solve runs when the double one misses A(dX) = rb by this fraction of |rb|.
 constexpr double kLdTrigger = 1e-3;
 }  // namespace
@@ -98,6 +101,10 @@ void IpmState::Allocate(const CompiledProblem& cp) {
         }
         sc.lxinv_valid = sc.lzinv_valid = false;
         sc.work1 = sc.work2 = sc.work3 = Eigen::MatrixXd::Zero(n, n);
+        sc.team_work.clear();
+        if (team && team->size() > 1 && !block.factored_schur) {
+          sc.team_work.assign(2 * static_cast<size_t>(team->size() - 1), sc.work1);
+        }
         sc.pattern.clear();
         sc.sparse_pattern = false;
         if (n >= kLanczosMinDim && !block.factored_schur) {
@@ -327,6 +334,29 @@ void ApplyH(const CompiledBlock& block, BlockScaling* sc, const Eigen::MatrixXd&
   }
 }
 
+// AddPsdSchur with its coefs split over the team: the pairs of coef q are formed with q, so
+// part t takes q in [nc sqrt(t / T), nc sqrt((t + 1) / T)) (about equal numbers of pairs).
+struct SchurTeamTask {
+  const CompiledBlock* block = nullptr;
+  const Eigen::MatrixXd* X = nullptr;
+  const Eigen::MatrixXd* Zinv = nullptr;
+  Eigen::MatrixXd* M = nullptr;
+  BlockScaling* sc = nullptr;
+};
+
+void AddPsdSchurPart(void* context, int t, int parts) {
+  const auto& task = *static_cast<const SchurTeamTask*>(context);
+  const size_t nc = task.block->coefs.size();
+  const auto cut = [&](int i) {
+    if (i >= parts) return nc;
+    return static_cast<size_t>(
+        std::lround(static_cast<double>(nc) * std::sqrt(static_cast<double>(i) / parts)));
+  };
+  Eigen::MatrixXd* w1 = t == 0 ? &task.sc->work1 : &task.sc->team_work[2 * (t - 1)];
+  Eigen::MatrixXd* w2 = t == 0 ? &task.sc->work2 : &task.sc->team_work[2 * (t - 1) + 1];
+  AddPsdSchurColumns(*task.block, *task.X, *task.Zinv, cut(t), cut(t + 1), task.M, w1, w2);
+}
+
 }  // namespace
 
 bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s) {
@@ -362,6 +392,9 @@ bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s) {
           }
           AddPsdSchurFactored(block, sc.LX, sc.LZinv, &s->M, &sc.schur_u, &sc.schur_b,
                               &sc.schur_s);
+        } else if (!sc.team_work.empty() && block.coefs.size() >= kTeamSchurMinCoefs) {
+          SchurTeamTask task{&block, &X, &sc.Zinv, &s->M, &sc};
+          s->team->Run(AddPsdSchurPart, &task);
         } else {
           AddPsdSchur(block, X, sc.Zinv, &s->M, &sc.work1, &sc.work2);
         }
@@ -402,7 +435,7 @@ bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s) {
       s->M.triangularView<Eigen::Upper>() = s->M_copy.triangularView<Eigen::Upper>();
     }
     s->M.diagonal().array() += reg;
-    factored = CholeskyUpper(&s->M);
+    factored = CholeskyUpper(&s->M, s->team);
   }
   if (!factored) return false;
   if (nz > 0) {

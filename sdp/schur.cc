@@ -13,6 +13,9 @@ extern "C" {
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info);
 void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a, const int* lda,
              double* b, const int* ldb, int* info);
+void dtrsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m,
+            const int* n, const double* alpha, const double* a, const int* lda, double* b,
+            const int* ldb);
 }
 
 namespace certigeo::sdp::internal {
@@ -152,9 +155,15 @@ void SparsePairs(const std::vector<BlockCoef>& coefs, size_t q, const double* xa
 
 void AddPsdSchur(const CompiledBlock& block, const Eigen::MatrixXd& X, const Eigen::MatrixXd& Zinv,
                  Eigen::MatrixXd* M, Eigen::MatrixXd* work, Eigen::MatrixXd* work2) {
+  AddPsdSchurColumns(block, X, Zinv, 0, block.coefs.size(), M, work, work2);
+}
+
+void AddPsdSchurColumns(const CompiledBlock& block, const Eigen::MatrixXd& X,
+                        const Eigen::MatrixXd& Zinv, size_t q_begin, size_t q_end,
+                        Eigen::MatrixXd* M, Eigen::MatrixXd* work, Eigen::MatrixXd* work2) {
   const auto& coefs = block.coefs;
   const size_t nc = coefs.size();
-  for (size_t q = 0; q < nc; ++q) {
+  for (size_t q = q_begin; q < q_end; ++q) {
     const BlockCoef& cq = coefs[q];
     if (cq.dense_schur && X.rows() <= kSmallPsdDim) {
       const int n = static_cast<int>(X.rows());
@@ -410,12 +419,83 @@ void CholeskySolveUpperOwn(const double* l, int n, double* b) {
   }
 }
 
+// Panel width of the parallel factorization: the trailing updates are dgemm / dsyrk calls
+// with this inner dimension, and each panel's diagonal block is factored by one thread.
+constexpr int kParallelCholeskyPanel = 192;
+
+// One panel step of the right-looking blocked factorization U'U = A (upper, column-major,
+// leading dimension n): with U11 the factor of the panel's diagonal block (rows and columns
+// [k, k + b)), U12 = U11^-T A12 for the r columns to its right, then A22 -= U12' U12.
+struct PanelStep {
+  double* a = nullptr;
+  int n = 0, k = 0, b = 0, r = 0;
+};
+
+// Columns [c0, c1) of part t: the triangular solve costs the same per column.
+void SolvePanelPart(void* context, int t, int parts) {
+  const auto& p = *static_cast<const PanelStep*>(context);
+  const int c0 = static_cast<int>(static_cast<long>(p.r) * t / parts);
+  const int c1 = static_cast<int>(static_cast<long>(p.r) * (t + 1) / parts);
+  if (c1 <= c0) return;
+  const char side = 'L', uplo = 'U', trans = 'T', diag = 'N';
+  const int w = c1 - c0;
+  const double one = 1.0;
+  const double* u11 = p.a + p.k + static_cast<long>(p.k) * p.n;
+  double* u12 = p.a + p.k + static_cast<long>(p.k + p.b + c0) * p.n;
+  dtrsm_(&side, &uplo, &trans, &diag, &p.b, &w, &one, u11, &p.n, u12, &p.n);
+}
+
+// The update of trailing columns [c0, c1) touches their upper part, rows [0, c1): about
+// c1^2 - c0^2 work, so the split points sit at r sqrt(t / parts).
+void UpdateTrailingPart(void* context, int t, int parts) {
+  const auto& p = *static_cast<const PanelStep*>(context);
+  const auto cut = [&](int i) {
+    return static_cast<int>(std::lround(p.r * std::sqrt(static_cast<double>(i) / parts)));
+  };
+  const int c0 = t == 0 ? 0 : cut(t);
+  const int c1 = t + 1 == parts ? p.r : cut(t + 1);
+  if (c1 <= c0) return;
+  const int w = c1 - c0;
+  const double* u12 = p.a + p.k + static_cast<long>(p.k + p.b) * p.n;  // b x r, lda n
+  double* a22 = p.a + (p.k + p.b) + static_cast<long>(p.k + p.b) * p.n;
+  const double* u12_part = u12 + static_cast<long>(c0) * p.n;
+  if (c0 > 0) {
+    Gemm(true, false, c0, w, p.b, -1.0, u12, p.n, u12_part, p.n, 1.0,
+         a22 + static_cast<long>(c0) * p.n, p.n);
+  }
+  SyrkUpperTrans(w, p.b, -1.0, u12_part, p.n, 1.0, a22 + c0 + static_cast<long>(c0) * p.n, p.n);
+}
+
+// dpotrf's result (U in the upper triangle, the strict lower triangle untouched), computed
+// panel by panel with the triangular solves and trailing updates split over the team.
+bool CholeskyUpperParallel(double* a, int n, ThreadTeam* team) {
+  const char uplo = 'U';
+  for (int k = 0; k < n; k += kParallelCholeskyPanel) {
+    PanelStep p;
+    p.a = a;
+    p.n = n;
+    p.k = k;
+    p.b = std::min(kParallelCholeskyPanel, n - k);
+    p.r = n - k - p.b;
+    int info = 0;
+    dpotrf_(&uplo, &p.b, a + k + static_cast<long>(k) * n, &n, &info);
+    if (info != 0) return false;
+    if (p.r == 0) break;
+    team->Run(SolvePanelPart, &p);
+    team->Run(UpdateTrailingPart, &p);
+  }
+  return true;
+}
+
 }  // namespace
 
-bool CholeskyUpper(Eigen::MatrixXd* A) {
+bool CholeskyUpper(Eigen::MatrixXd* A, ThreadTeam* team) {
   const int n = static_cast<int>(A->rows());
   if (n == 0) return true;
   if (n < kSchurLapackMinDim) return CholeskyUpperOwn(A->data(), n);
+  if (team && team->size() > 1 && n >= kParallelCholeskyMinDim) {
+    return CholeskyUpperParallel(A->data(), n, team);
+  }
   int info = 0;
   const char uplo = 'U';
   dpotrf_(&uplo, &n, A->data(), &n, &info);

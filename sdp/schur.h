@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "sdp/compiled_problem.h"
+#include "sdp/thread_team.h"
 
 namespace certigeo::sdp::internal {
 
@@ -14,6 +15,14 @@ namespace certigeo::sdp::internal {
 /// `work` is n x n scratch.
 void AddPsdSchur(const CompiledBlock& block, const Eigen::MatrixXd& X, const Eigen::MatrixXd& Zinv,
                  Eigen::MatrixXd* M, Eigen::MatrixXd* work, Eigen::MatrixXd* work2);
+
+/// The part of AddPsdSchur that belongs to coefs [q_begin, q_end): every pair (p, q) of coefs
+/// is formed exactly once, by one of its two members, and written to M(var_p, var_q) (upper
+/// triangle).  So disjoint ranges may run on different threads (each with its own scratch), and
+/// any split adds the same bits to M as AddPsdSchur.
+void AddPsdSchurColumns(const CompiledBlock& block, const Eigen::MatrixXd& X,
+                        const Eigen::MatrixXd& Zinv, size_t q_begin, size_t q_end,
+                        Eigen::MatrixXd* M, Eigen::MatrixXd* work, Eigen::MatrixXd* work2);
 
 /// The same term for a block with factored_schur, from the factors X = LX LX' and
 /// Z^-1 = R' R (R = LZ^-1): M_pq += <B_p, B_q> with B_q = R A_q LX, since
@@ -39,12 +48,17 @@ void AddDiagonalSchur(const CompiledBlock& block, const Eigen::VectorXd& h, Eige
 /// the ill-posed SDPLIB hinf solves (m = 13..91) ended differently on different machines.  Own
 /// loops give the same bits on every x86-64 machine.
 constexpr int kSchurLapackMinDim = 128;
+/// Schur matrices from this order are factored by the thread team when the solve has one.
+constexpr int kParallelCholeskyMinDim = 1000;
 
 /// In-place Cholesky of the symmetric A given by its upper triangle: LAPACK dpotrf's U in the
 /// upper triangle from order kSchurLapackMinDim; below it, own loops that leave L = U' in the
 /// lower triangle instead.  Either way only CholeskySolveUpper reads the result.  False if not
 /// positive definite.
-bool CholeskyUpper(Eigen::MatrixXd* A);
+/// With a team of two or more threads, orders from kParallelCholeskyMinDim are factored panel
+/// by panel with the work of each panel split over the team (same result as dpotrf up to
+/// round-off: another blocking).
+bool CholeskyUpper(Eigen::MatrixXd* A, ThreadTeam* team = nullptr);
 /// Solves (U'U) x = b in place for a factor from CholeskyUpper; b may have several columns.
 void CholeskySolveUpper(const Eigen::MatrixXd& U, Eigen::Ref<Eigen::MatrixXd> b);
 

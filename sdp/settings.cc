@@ -40,6 +40,10 @@ bool Settings::Validate(std::string* why) const {
     *why = "stall_iters must be at least 1";
     return false;
   }
+  if (threads < 0) {
+    *why = "threads must be >= 0";
+    return false;
+  }
   if (!(y_bound >= 0.0) || !std::isfinite(y_bound)) {
     *why = "y_bound must be finite and >= 0";
     return false;

@@ -15,6 +15,8 @@
 #include "sdp/extended_precision.h"
 #include "sdp/ipm_state.h"
 #include "sdp/presolve.h"
+#include "sdp/schur.h"
+#include "sdp/thread_team.h"
 
 namespace certigeo::sdp {
 
@@ -85,6 +87,7 @@ struct Solver::Impl {
   Settings settings;
   CompiledProblem cp;
   IpmState s;
+  std::unique_ptr<internal::ThreadTeam> team;  // see Prepare()
   // Best iterate seen, restored when the solve ends without meeting a tier.
   Eigen::VectorXd best_y;
   BlockMatrix best_X, best_Z;
@@ -572,6 +575,18 @@ std::vector<Eigen::VectorXd> Solver::Impl::RecentYNewestFirst() const {
 
 void Solver::Impl::Prepare() {
   cp = internal::Compile(presolved ? reduced : *problem);
+  // Helper threads only for Schur systems large enough to split (internal::CholeskyUpper and
+  // the assembly in FactorNewtonSystem): started here, outside the iteration loop, and kept
+  // across Solve() calls of the same Setup().
+  const int threads = cp.m >= internal::kParallelCholeskyMinDim
+                          ? internal::ResolveThreads(settings.threads)
+                          : 1;
+  if (threads <= 1) {
+    team.reset();
+  } else if (!team || team->size() != threads) {
+    team = std::make_unique<internal::ThreadTeam>(threads);
+  }
+  s.team = team.get();
   s.Allocate(cp);
   recent_y = Eigen::MatrixXd::Zero(cp.m, kRecentIterates);
   lowest_y = Eigen::VectorXd::Zero(cp.m);  // sized here: the copies in the loop allocate nothing

@@ -188,4 +188,19 @@ TEST(CliSdp, BadInputExitsTwoWithFileAndLine) {
   fs::remove(bad);
 }
 
+// --threads N reaches the solver: any count gives theta1's certified optimum (its Schur system
+// is below the order that starts threads, so the answer is the same bits), and a negative count
+// is a usage error.
+TEST(CliSdp, ThreadsOption) {
+  const std::string file = Bundled("theta1.dat-s");
+  const CliOut one = RunCli("sdp " + file + " --json --threads 1");
+  const CliOut two = RunCli("sdp " + file + " --json --threads 2");
+  ASSERT_EQ(one.exit_code, 0) << one.out;
+  ASSERT_EQ(two.exit_code, 0) << two.out;
+  const auto a = nlohmann::json::parse(one.out), b = nlohmann::json::parse(two.out);
+  EXPECT_EQ(a["primal_objective"].get<double>(), b["primal_objective"].get<double>());
+  EXPECT_EQ(a["iterations"], b["iterations"]);
+  EXPECT_EQ(RunCli("sdp " + file + " --threads -1").exit_code, 2);
+}
+
 }  // namespace

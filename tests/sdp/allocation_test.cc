@@ -84,6 +84,7 @@ ConicProblem FeasibleProblem(std::mt19937_64& rng, int n, int m, double density)
 long MallocsInSolve(const ConicProblem& p, int max_iter, int* iterations) {
   Settings settings;
   settings.max_iter = max_iter;
+  settings.threads = 2;  // m >= 1000 below: the thread team's Run must not allocate either
   // Both runs end at the limit with the same status: a run that met the reduced tier would
   // end as almost_solved, with another message to allocate (seen with n = 104..120).
   settings.tol_gap_rel = settings.tol_feas = 1e-200;
@@ -104,11 +105,13 @@ TEST(Allocation, NoneInsideTheIterationLoop) {
   auto rng = TestRng();
   // Sparse and dense coefficients (the per-entry and the factored Schur paths), block orders
   // on both sides of 20, 40 and 100 (Eigen, BLAS and LAPACK kernels, Lanczos step lengths),
-  // and a large block whose coefficients touch few entries (products formed on that pattern).
+  // a large block whose coefficients touch few entries (products formed on that pattern), and a
+  // Schur system of order >= 1000 (factored and assembled by the thread team).
   const struct {
     int n, m;
     double density;
-  } cases[] = {{12, 30, 0.1}, {22, 43, 0.02}, {22, 43, 1.0}, {44, 40, 0.05}, {120, 40, 0.02}, {120, 12, 0.001}};
+  } cases[] = {{12, 30, 0.1}, {22, 43, 0.02}, {22, 43, 1.0}, {44, 40, 0.05}, {120, 40, 0.02},
+               {120, 12, 0.001}, {50, 1050, 0.004}};
   for (const auto& c : cases) {
     const ConicProblem p = FeasibleProblem(rng, c.n, c.m, c.density);
     int it_short = 0, it_long = 0;

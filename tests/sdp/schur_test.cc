@@ -3,11 +3,14 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "sdp/compiled_problem.h"
 #include "sdp/schur.h"
+#include "sdp/thread_team.h"
 #include "tests/sdp/test_util.h"
 
 namespace certigeo::sdp::internal {
@@ -84,6 +87,104 @@ TEST(SchurCholesky, RefusesIndefiniteMatrices) {
   EXPECT_FALSE(CholeskyUpper(&Z));
   Eigen::MatrixXd N = Eigen::MatrixXd::Constant(3, 3, std::nan(""));
   EXPECT_FALSE(CholeskyUpper(&N));
+}
+
+// The assembly split over coef ranges (what FactorNewtonSystem hands to its threads) must add
+// exactly the bits of the whole AddPsdSchur, for any split and in any order of the parts: every
+// pair of coefs is formed once, by one of its members.
+TEST(SchurAssembly, CoefRangesAddTheSameBitsAsTheWholeBlock) {
+  auto rng = TestRng();
+  std::normal_distribution<double> g;
+  std::uniform_int_distribution<int> pick(0, 1 << 20);
+  // Orders of the raw-array path (<= 8), of Eigen's products and of dgemm (>= kBlasMinDim).
+  for (const int n : {6, 9, 22}) {
+    const int m = 30;
+    ConicProblem p;
+    p.cones = {{ConeKind::PSD, n}};
+    p.A.resize(m);
+    for (int i = 0; i < m; ++i) {
+      const int entries = i % 7 == 3 ? n * (n + 1) / 2 : 1 + i % 4;  // a few dense coefs
+      for (int e = 0; e < entries; ++e) p.A[i].Add(0, pick(rng) % n, pick(rng) % n, g(rng));
+      p.A[i].Add(0, i % n, (i + 1) % n, 1.0);
+    }
+    p.c = Eigen::VectorXd::Zero(m);
+    p.Normalize();
+    internal::CompiledProblem cp = internal::Compile(p);
+    internal::CompiledBlock& block = cp.blocks[0];
+    const size_t nc = block.coefs.size();
+    ASSERT_EQ(nc, static_cast<size_t>(m));
+    // Both formulas in one block, whatever Compile chose.
+    for (size_t q = 0; q < nc; ++q) block.coefs[q].dense_schur = q % 4 == 1;
+    const Eigen::MatrixXd X = certigeo::sdp::testing::RandomSpd(rng, n, 1.0);
+    const Eigen::MatrixXd Zinv = certigeo::sdp::testing::RandomSpd(rng, n, 1.0);
+    // M already holds other blocks' terms.
+    Eigen::MatrixXd M0(m, m);
+    for (int j = 0; j < m; ++j) {
+      for (int i = 0; i < m; ++i) M0(i, j) = g(rng);
+    }
+    Eigen::MatrixXd w1(n, n), w2(n, n);
+    Eigen::MatrixXd whole = M0;
+    AddPsdSchur(block, X, Zinv, &whole, &w1, &w2);
+    ASSERT_GT((whole - M0).cwiseAbs().maxCoeff(), 0.0);
+    const std::vector<std::vector<size_t>> splits = {
+        {0, nc}, {0, 7, nc}, {0, 1, 2, 15, 29, nc}, {0, 0, 10, 10, nc}};
+    for (const auto& cuts : splits) {
+      for (const bool reversed : {false, true}) {
+        Eigen::MatrixXd M = M0;
+        for (size_t r = 0; r + 1 < cuts.size(); ++r) {
+          const size_t part = reversed ? cuts.size() - 2 - r : r;
+          Eigen::MatrixXd s1 = Eigen::MatrixXd::Constant(n, n, 7.0), s2 = s1;  // own scratch
+          AddPsdSchurColumns(block, X, Zinv, cuts[part], cuts[part + 1], &M, &s1, &s2);
+        }
+        const Eigen::MatrixXd diff = (M - whole).triangularView<Eigen::Upper>();
+        EXPECT_EQ(diff.cwiseAbs().maxCoeff(), 0.0)
+            << "n = " << n << ", " << cuts.size() - 1 << " parts" << (reversed ? ", reversed" : "");
+      }
+    }
+  }
+}
+
+// A well-conditioned SPD matrix of order n, cheap to build at n ~ 1000: B B' / n + I.
+Eigen::MatrixXd LargeSpd(std::mt19937_64& rng, int n) {
+  std::normal_distribution<double> g;
+  Eigen::MatrixXd B(n, n);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) B(i, j) = g(rng);
+  }
+  Eigen::MatrixXd A = (B * B.transpose()) / n;
+  A.diagonal().array() += 1.0;
+  return 0.5 * (A + A.transpose());
+}
+
+TEST(SchurCholesky, TeamFactorMatchesLapackOnLargeOrders) {
+  auto rng = TestRng();
+  std::normal_distribution<double> g;
+  ThreadTeam team(2);
+  ASSERT_EQ(team.size(), 2) << "the test needs one helper thread";
+  // Orders at the threshold, one with a last panel narrower than the others, and one beyond.
+  for (const int n : {kParallelCholeskyMinDim, kParallelCholeskyMinDim + 37, 1500}) {
+    const Eigen::MatrixXd A = LargeSpd(rng, n);
+    Eigen::MatrixXd serial = A, parallel = A;
+    ASSERT_TRUE(CholeskyUpper(&serial)) << "n = " << n;
+    ASSERT_TRUE(CholeskyUpper(&parallel, &team)) << "n = " << n;
+    // Both leave U in the upper triangle; another blocking changes only the round-off.
+    const Eigen::MatrixXd Us = serial.triangularView<Eigen::Upper>();
+    const Eigen::MatrixXd Up = parallel.triangularView<Eigen::Upper>();
+    EXPECT_LE((Us - Up).norm(), 1e-12 * Us.norm()) << "n = " << n;
+    // And U'U = A to round-off, solved through the same path as the solver's.
+    Eigen::VectorXd b(n);
+    for (int i = 0; i < n; ++i) b[i] = g(rng);
+    Eigen::VectorXd x = b;
+    CholeskySolveUpper(parallel, x);
+    const double eps = std::numeric_limits<double>::epsilon();
+    EXPECT_LE((A * x - b).norm(), 64.0 * n * eps * A.norm() * x.norm()) << "n = " << n;
+  }
+  // An indefinite matrix is refused on the team path too, whichever panel meets the negative
+  // pivot (here the last one).
+  const int n = kParallelCholeskyMinDim + 37;
+  Eigen::MatrixXd A = LargeSpd(rng, n);
+  A(n - 1, n - 1) = -1.0;
+  EXPECT_FALSE(CholeskyUpper(&A, &team));
 }
 
 }  // namespace

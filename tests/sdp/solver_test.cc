@@ -1,6 +1,8 @@
 // Known-answer cases for the interior-point solver: every cone kind, mixed blocks,
 // infeasibility in both senses, certificates, and workspace reuse.
+#include <cmath>
 #include <limits>
+#include <random>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -181,6 +183,48 @@ TEST(Solver, InvalidInputIsReported) {
   p.A[0] = SparseBlockMatrix();
   p.A[0].Add(0, 0, 0, 1.0);
   EXPECT_EQ(Solve(p, bad).status, Status::InvalidInput);
+  Settings negative_threads;
+  negative_threads.threads = -1;
+  EXPECT_EQ(Solve(p, negative_threads).status, Status::InvalidInput);
+}
+
+// A Schur system of order >= 1000 is factored and assembled by the solver's thread team
+// (Settings::threads): the same answer as on one thread, to round-off, and a certificate that
+// checks out.  One n x n block, m equalities: A_1 = I, the others two entries each, one of them
+// at a position of its own; c = A(I) (X = I strictly feasible), dense random A0.
+TEST(Solver, ThreadTeamGivesTheSingleThreadAnswer) {
+  auto rng = TestRng();
+  std::normal_distribution<double> g;
+  std::uniform_int_distribution<int> pick(0, 1 << 20);
+  const int n = 48, m = 1100;
+  ConicProblem p;
+  p.cones = {{ConeKind::PSD, n}};
+  p.A.resize(m);
+  for (int i = 0; i < n; ++i) p.A[0].Add(0, i, i, 1.0);
+  int r = 0, c = 1;  // strictly upper positions, in order: one per coefficient
+  for (int k = 1; k < m; ++k) {
+    p.A[k].Add(0, r, c, 1.0 + std::abs(g(rng)));
+    p.A[k].Add(0, pick(rng) % n, pick(rng) % n, g(rng));
+    if (++c == n) c = ++r + 1;
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i <= j; ++i) p.A0.Add(0, i, j, g(rng));
+  }
+  p.Normalize();
+  p.c.resize(m);
+  BlockMatrix I = BlockMatrix::Zeros(p.cones);
+  I.blocks[0].setIdentity();
+  for (int k = 0; k < m; ++k) p.c[k] = Inner(p.cones, p.A[k], I);
+  Settings one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const Solution a = Solve(p, one);
+  const Solution b = Solve(p, two);
+  ASSERT_EQ(a.status, Status::Solved) << a.message;
+  ASSERT_EQ(b.status, Status::Solved) << b.message;
+  EXPECT_NEAR(b.cert.primal_obj, a.cert.primal_obj, 1e-7 * (1.0 + std::abs(a.cert.primal_obj)));
+  std::string why;
+  EXPECT_TRUE(VerifyCertificate(p, b, two, &why)) << why;
 }
 
 TEST(Solver, VerifierRejectsTamperedCertificates) {

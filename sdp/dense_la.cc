@@ -1,5 +1,7 @@
 #include "sdp/dense_la.h"
 
+#include "sdp/thread_team.h"
+
 #include <algorithm>
 #include <cstdlib>
 #include <mutex>
@@ -65,9 +67,52 @@ void Gemm(bool trans_a, bool trans_b, double alpha, const Eigen::MatrixXd& A,
        C->data(), std::max(1, m));
 }
 
+namespace {
+
+thread_local ThreadTeam* t_gemm_team = nullptr;
+
+// One part of a split product: the columns [j0, j1) of C, from the same columns of op(B).
+struct GemmSplit {
+  bool trans_a = false, trans_b = false;
+  int m = 0, n = 0, k = 0, lda = 0, ldb = 0, ldc = 0;
+  double alpha = 0.0, beta = 0.0;
+  const double* A = nullptr;
+  const double* B = nullptr;
+  double* C = nullptr;
+};
+
+void GemmColumns(const GemmSplit& g, int j0, int j1) {
+  int w = j1 - j0;
+  if (w <= 0) return;
+  const char ta = g.trans_a ? 'T' : 'N';
+  const char tb = g.trans_b ? 'T' : 'N';
+  // Column j of op(B) is column j of B, or row j of B when transposed.
+  const double* b = g.trans_b ? g.B + j0 : g.B + static_cast<long>(j0) * g.ldb;
+  double* c = g.C + static_cast<long>(j0) * g.ldc;
+  dgemm_(&ta, &tb, &g.m, &w, &g.k, &g.alpha, g.A, &g.lda, b, &g.ldb, &g.beta, c, &g.ldc);
+}
+
+void GemmPart(void* context, int t, int parts) {
+  const auto& g = *static_cast<const GemmSplit*>(context);
+  GemmColumns(g, static_cast<int>(static_cast<long>(g.n) * t / parts),
+              static_cast<int>(static_cast<long>(g.n) * (t + 1) / parts));
+}
+
+}  // namespace
+
+ScopedGemmTeam::ScopedGemmTeam(ThreadTeam* team) : previous_(t_gemm_team) { t_gemm_team = team; }
+ScopedGemmTeam::~ScopedGemmTeam() { t_gemm_team = previous_; }
+
 void Gemm(bool trans_a, bool trans_b, int m, int n, int k, double alpha, const double* A, int lda,
           const double* B, int ldb, double beta, double* C, int ldc) {
   if (m == 0 || n == 0) return;
+  ThreadTeam* team = t_gemm_team;
+  if (team && team->size() > 1 && !team->Busy() && n >= 2 * team->size() &&
+      static_cast<double>(m) * n * k >= kTeamGemmMinFlops) {
+    GemmSplit g{trans_a, trans_b, m, n, k, lda, ldb, ldc, alpha, beta, A, B, C};
+    team->Run(GemmPart, &g);
+    return;
+  }
   const char ta = trans_a ? 'T' : 'N';
   const char tb = trans_b ? 'T' : 'N';
   dgemm_(&ta, &tb, &m, &n, &k, &alpha, A, &lda, B, &ldb, &beta, C, &ldc);

@@ -25,6 +25,25 @@ constexpr int kEigMinDim = 40;    // dsygst + dsyevr step lengths
 /// control5 20x slower (0.9 s -> 18 s).
 void ConfigureBlasThreads();
 
+class ThreadTeam;
+
+/// While one of these lives on a thread, Gemm calls from that thread with at least
+/// kTeamGemmMinFlops multiply-adds split the columns of C over `team` (each part one
+/// single-threaded dgemm), unless the team is already running a task.  The solver sets it for
+/// the duration of Solve() when it has a team.  nullptr: no splitting.
+class ScopedGemmTeam {
+ public:
+  explicit ScopedGemmTeam(ThreadTeam* team);
+  ~ScopedGemmTeam();
+  ScopedGemmTeam(const ScopedGemmTeam&) = delete;
+  ScopedGemmTeam& operator=(const ScopedGemmTeam&) = delete;
+
+ private:
+  ThreadTeam* previous_;
+};
+/// m n k from which a product is split (about 2 ms of one core's dgemm).
+constexpr double kTeamGemmMinFlops = 300.0 * 300.0 * 300.0;
+
 /// C = alpha op(A) op(B) + beta C (dgemm); C must already have the right shape.
 void Gemm(bool trans_a, bool trans_b, double alpha, const Eigen::MatrixXd& A,
           const Eigen::MatrixXd& B, double beta, Eigen::MatrixXd* C);

@@ -102,8 +102,16 @@ void IpmState::Allocate(const CompiledProblem& cp) {
         sc.lxinv_valid = sc.lzinv_valid = false;
         sc.work1 = sc.work2 = sc.work3 = Eigen::MatrixXd::Zero(n, n);
         sc.team_work.clear();
-        if (team && team->size() > 1 && !block.factored_schur) {
-          sc.team_work.assign(2 * static_cast<size_t>(team->size() - 1), sc.work1);
+        if (team && team->size() > 1 && !block.factored_schur &&
+            block.coefs.size() >= kTeamSchurMinCoefs) {
+          // The per-entry formula needs k x n panels (k = a coef's distinct columns); only a
+          // coef on the dense path needs n x n.
+          Eigen::Index rows = 1;
+          for (const auto& coef : block.coefs) {
+            rows = std::max<Eigen::Index>(rows, coef.dense_schur ? n : coef.cols.size());
+          }
+          sc.team_work.assign(2 * static_cast<size_t>(team->size() - 1),
+                              Eigen::MatrixXd::Zero(std::min<Eigen::Index>(rows, n), n));
         }
         sc.pattern.clear();
         sc.sparse_pattern = false;
@@ -392,7 +400,7 @@ bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s) {
           }
           AddPsdSchurFactored(block, sc.LX, sc.LZinv, &s->M, &sc.schur_u, &sc.schur_b,
                               &sc.schur_s);
-        } else if (!sc.team_work.empty() && block.coefs.size() >= kTeamSchurMinCoefs) {
+        } else if (!sc.team_work.empty()) {
           SchurTeamTask task{&block, &X, &sc.Zinv, &s->M, &sc};
           s->team->Run(AddPsdSchurPart, &task);
         } else {

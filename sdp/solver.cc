@@ -27,6 +27,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kNoRay = std::numeric_limits<double>::infinity();
+// PSD blocks from this order start the thread team (see Prepare()): one product of two such
+// blocks is ~50 Mflop, ~2 ms of one core, against ~0.05 ms to wake the helpers.
+constexpr int kTeamBlockMinDim = 300;
 constexpr double kCenteringGap = 0.9;  // the residual-stall centering applies below this gap
 
 // Step and centering rules of one run.  A run that ends in numerical_error is restarted from
@@ -575,12 +578,16 @@ std::vector<Eigen::VectorXd> Solver::Impl::RecentYNewestFirst() const {
 
 void Solver::Impl::Prepare() {
   cp = internal::Compile(presolved ? reduced : *problem);
-  // Helper threads only for Schur systems large enough to split (internal::CholeskyUpper and
-  // the assembly in FactorNewtonSystem): started here, outside the iteration loop, and kept
-  // across Solve() calls of the same Setup().
-  const int threads = cp.m >= internal::kParallelCholeskyMinDim
-                          ? internal::ResolveThreads(settings.threads)
-                          : 1;
+  // Helper threads only where kernels are large enough to split: a Schur system of order
+  // kParallelCholeskyMinDim (internal::CholeskyUpper, the assembly in FactorNewtonSystem) or a
+  // PSD block of order kTeamBlockMinDim (its dense products, internal::Gemm).  Started here,
+  // outside the iteration loop, and kept across Solve() calls of the same Setup().
+  int max_psd = 0;
+  for (const auto& b : cp.blocks) {
+    if (b.cone.kind == ConeKind::PSD) max_psd = std::max(max_psd, b.cone.dim);
+  }
+  const bool large = cp.m >= internal::kParallelCholeskyMinDim || max_psd >= kTeamBlockMinDim;
+  const int threads = large ? internal::ResolveThreads(settings.threads) : 1;
   if (threads <= 1) {
     team.reset();
   } else if (!team || team->size() != threads) {
@@ -601,6 +608,7 @@ Solution Solver::Solve() {
     sol.message = "Solve() called before a successful Setup()";
     return sol;
   }
+  const internal::ScopedGemmTeam gemm_team(impl_->team.get());
   Solution sol = impl_->RunWithRestarts();
   if (impl_->presolved && IsOptimal(sol.status)) {
     // The dropped constraints are met only as well as the presolve's dependence test allows

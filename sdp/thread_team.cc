@@ -27,8 +27,11 @@ ThreadTeam::~ThreadTeam() {
 }
 
 void ThreadTeam::Run(Task task, void* context) {
+  ++runs_;
+  busy_.store(true, std::memory_order_relaxed);
   if (helpers_.empty()) {
     task(context, 0, 1);
+    busy_.store(false, std::memory_order_relaxed);
     return;
   }
   {
@@ -43,6 +46,7 @@ void ThreadTeam::Run(Task task, void* context) {
   task(context, 0, size());
   std::unique_lock<std::mutex> lock(mu_);
   done_cv_.wait(lock, [this] { return pending_ == 0; });
+  busy_.store(false, std::memory_order_relaxed);
 }
 
 void ThreadTeam::HelperLoop(int t) {

@@ -9,6 +9,7 @@
 // Solver and exist only for problems large enough to gain from them.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
@@ -29,6 +30,10 @@ class ThreadTeam {
   ThreadTeam& operator=(const ThreadTeam&) = delete;
 
   int size() const { return static_cast<int>(helpers_.size()) + 1; }
+  /// True while a Run is in progress (a kernel called from inside a part must not Run again).
+  bool Busy() const { return busy_.load(std::memory_order_relaxed); }
+  /// Number of Run calls so far (for tests and diagnostics).
+  long runs() const { return runs_; }
 
   /// Runs task(context, t, size()) for every t, t = 0 on the calling thread, and returns when
   /// all parts are done.  No heap allocation.  Not reentrant: one Run at a time per team.
@@ -46,6 +51,8 @@ class ThreadTeam {
   int pending_ = 0;
   int parts_ = 1;
   bool stop_ = false;
+  std::atomic<bool> busy_{false};
+  long runs_ = 0;
 };
 
 /// Threads a solve may use for its large kernels: `requested` when positive, else the

@@ -227,6 +227,45 @@ TEST(Solver, ThreadTeamGivesTheSingleThreadAnswer) {
   EXPECT_TRUE(VerifyCertificate(p, b, two, &why)) << why;
 }
 
+// A PSD block of order >= 300 starts the team too (its dense products split by columns): the
+// max-cut relaxation of a random graph, min sum y_i s.t. Diag(y) - L / 4 >= 0.
+TEST(Solver, ThreadTeamOnALargeBlockGivesTheSingleThreadAnswer) {
+  auto rng = TestRng();
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int n = 320;
+  ConicProblem p;
+  p.cones = {{ConeKind::PSD, n}};
+  p.A.resize(n);
+  p.c = Eigen::VectorXd::Ones(n);
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n, n);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < j; ++i) {
+      if (u(rng) < 0.05) {
+        L(i, j) = L(j, i) = -1.0;
+        L(i, i) += 1.0;
+        L(j, j) += 1.0;
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i) p.A[i].Add(0, i, i, 1.0);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i <= j; ++i) {
+      if (L(i, j) != 0.0) p.A0.Add(0, i, j, 0.25 * L(i, j));
+    }
+  }
+  p.Normalize();
+  Settings one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const Solution a = Solve(p, one);
+  const Solution b = Solve(p, two);
+  ASSERT_EQ(a.status, Status::Solved) << a.message;
+  ASSERT_EQ(b.status, Status::Solved) << b.message;
+  EXPECT_NEAR(b.cert.primal_obj, a.cert.primal_obj, 1e-7 * (1.0 + std::abs(a.cert.primal_obj)));
+  std::string why;
+  EXPECT_TRUE(VerifyCertificate(p, b, two, &why)) << why;
+}
+
 TEST(Solver, VerifierRejectsTamperedCertificates) {
   const ConicProblem p = OneByOneProblem();
   Solution sol = Solve(p);

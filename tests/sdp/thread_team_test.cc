@@ -4,8 +4,13 @@
 #include <thread>
 #include <vector>
 
+#include <random>
+#include <string>
+
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "sdp/dense_la.h"
 #include "sdp/thread_team.h"
 
 namespace certigeo::sdp::internal {
@@ -65,6 +70,67 @@ TEST(ThreadTeam, ResolvesTheRequestedCount) {
   EXPECT_EQ(ResolveThreads(1000), 16);
   EXPECT_GE(ResolveThreads(0), 1);
   EXPECT_LE(ResolveThreads(0), 16);
+}
+
+// Gemm under a ScopedGemmTeam splits large products by columns of C (each part one dgemm):
+// every transpose combination, a C with a leading dimension larger than its rows and beta != 0
+// must give the unsplit product to round-off, and the scope must end the splitting.
+TEST(ThreadTeam, SplitGemmMatchesTheWholeProduct) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> g;
+  auto random = [&](int r, int c) {
+    Eigen::MatrixXd M(r, c);
+    for (int j = 0; j < c; ++j) {
+      for (int i = 0; i < r; ++i) M(i, j) = g(rng);
+    }
+    return M;
+  };
+  ThreadTeam team(2);
+  ASSERT_EQ(team.size(), 2) << "the test needs one helper thread";
+  const int m = 310, n = 305, k = 300;  // m n k above kTeamGemmMinFlops
+  ASSERT_GE(static_cast<double>(m) * n * k, kTeamGemmMinFlops);
+  for (const bool ta : {false, true}) {
+    for (const bool tb : {false, true}) {
+      const Eigen::MatrixXd A = ta ? random(k, m) : random(m, k);
+      const Eigen::MatrixXd B = tb ? random(n, k) : random(k, n);
+      const int ldc = m + 3;
+      const Eigen::MatrixXd C0 = random(ldc, n);
+      Eigen::MatrixXd whole = C0, split = C0;
+      const long runs_before = team.runs();
+      Gemm(ta, tb, m, n, k, 0.5, A.data(), static_cast<int>(A.rows()), B.data(),
+           static_cast<int>(B.rows()), -1.5, whole.data(), ldc);
+      EXPECT_EQ(team.runs(), runs_before);  // no scope: not split
+      {
+        const ScopedGemmTeam scope(&team);
+        Gemm(ta, tb, m, n, k, 0.5, A.data(), static_cast<int>(A.rows()), B.data(),
+             static_cast<int>(B.rows()), -1.5, split.data(), ldc);
+      }
+      EXPECT_EQ(team.runs(), runs_before + 1);  // split over the team
+      const Eigen::MatrixXd expected =
+          0.5 * (ta ? Eigen::MatrixXd(A.transpose()) : A) * (tb ? Eigen::MatrixXd(B.transpose()) : B) -
+          1.5 * C0.topRows(m);
+      const std::string label = std::string(ta ? "T" : "N") + (tb ? "T" : "N");
+      EXPECT_LE((split.topRows(m) - whole.topRows(m)).norm(), 1e-13 * whole.norm()) << label;
+      EXPECT_LE((split.topRows(m) - expected).norm(), 1e-12 * expected.norm()) << label;
+      // Rows m.. of C are outside the product and must be left as they were.
+      EXPECT_EQ((split.bottomRows(3) - C0.bottomRows(3)).cwiseAbs().maxCoeff(), 0.0) << label;
+    }
+  }
+  // Outside the scope, and inside a running task, Gemm does not use the team (a nested Run
+  // would deadlock): both complete.
+  struct Ctx {
+    Eigen::MatrixXd A, C;
+  } ctx{random(m, m), Eigen::MatrixXd::Zero(m, m)};
+  const ScopedGemmTeam scope(&team);
+  const long runs_before = team.runs();
+  team.Run(
+      [](void* c, int t, int) {
+        auto& x = *static_cast<Ctx*>(c);
+        if (t == 0) Gemm(false, false, 1.0, x.A, x.A, 0.0, &x.C);
+      },
+      &ctx);
+  EXPECT_LE((ctx.C - ctx.A * ctx.A).norm(), 1e-12 * ctx.C.norm());
+  EXPECT_EQ(team.runs(), runs_before + 1);  // only the task itself
 }
 
 }  // namespace

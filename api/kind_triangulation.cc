@@ -28,6 +28,7 @@ SolveResponse SolveTriangulationKind(const nlohmann::json& problem, const SolveR
   }
   triangulation::SolveOptions options;
   options.time_limit_s = request.time_limit_s;
+  options.sdp_threads = request.threads;  // batch: 1 unless --solver-threads says otherwise
   const triangulation::TriangulationResult result = triangulation::Triangulate(p, options);
   nlohmann::json out = triangulation::ResultToJson(result);
   if (scale > 0) out["sdp_objective_scale"] = scale;

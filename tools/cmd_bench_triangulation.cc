@@ -115,6 +115,7 @@ Trial RunTrial(int n, int k, double sigma, std::uint64_t seed, bool rt, bool rtf
   tri::SyntheticTrack s = tri::MakeSyntheticTrack(n, k, sigma, seed);
   tri::SolveOptions options;
   options.one_view_fallback = false;  // "tight" counts the relaxation's certificates only
+  options.sdp_threads = 1;            // trials run in parallel (RunParallel)
   if (rt) {
     s.problem.relaxation = tri::Relaxation::RT;
     const tri::TriangulationResult r = tri::Triangulate(s.problem, options);
@@ -517,6 +518,7 @@ int RunSweep(const Args& args) {
             s.problem.relaxation = r;
             tri::SolveOptions options;
             options.one_view_fallback = false;  // count the relaxation's certificates only
+            options.sdp_threads = 1;            // trials run in parallel (RunParallel)
             const tri::TriangulationResult res = tri::Triangulate(s.problem, options);
             out.push_back({res.certified, (res.point - s.truth).norm(), res.time_s});
           }

@@ -622,6 +622,7 @@ int Run(const Args& args) {
   options.time_limit_s = args.time_limit_s;
   const int threads = args.threads > 0 ? args.threads
                                        : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (threads > 1) options.sdp_threads = 1;  // the tracks already share the cores
   const bool progress = !args.quiet && !Quiet() && isatty(STDERR_FILENO);
   const double elapsed = SolveAll(&jobs, options, threads, progress);
 

@@ -233,6 +233,7 @@ Attempt SolveOne(const TriangulationProblem& problem, const ScaledScene& s, Rela
   }
   sdp::Settings settings;
   settings.tol_gap_rel = options.sdp_tol_gap_rel;
+  settings.threads = options.sdp_threads;
   if (options.time_limit_s > 0) {
     settings.time_limit_s = std::max(1e-3, options.time_limit_s - Seconds(t0));
   }

@@ -96,6 +96,10 @@ struct SolveOptions {
   /// ~15% of the Oxford time; 1e-6 cuts 35% but loses 3% of the stress certificates (rank test).
   double sdp_tol_gap_rel = 1e-7;
   double time_limit_s = 0.0;    ///< 0 = none
+  /// Threads of one full interior-point solve (sdp::Settings::threads; used only for Schur
+  /// systems of order >= 1000, i.e. RTF from ~5 views): 0 = all cores.  Callers that solve
+  /// several tracks at once set 1, so that the cores are not shared twice.
+  int sdp_threads = 0;
   /// When nothing certifies, try the point on one view's ray (every other view truncated); it
   /// is returned when cheaper, and certified when it attains the bound (a track on which no two
   /// views agree).  Off in the tightness benchmark, which counts the relaxations' certificates.

@@ -15,8 +15,8 @@
 #include "sdp/solver.h"
 #include "tests/sdp/test_util.h"
 
-#if defined(__SANITIZE_ADDRESS__)
-#define CERTIGEO_COUNT_MALLOC 0  // ASan owns malloc
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define CERTIGEO_COUNT_MALLOC 0  // the sanitizer owns malloc
 #else
 #define CERTIGEO_COUNT_MALLOC 1
 #endif
@@ -101,7 +101,7 @@ long MallocsInSolve(const ConicProblem& p, int max_iter, int* iterations) {
 }
 
 TEST(Allocation, NoneInsideTheIterationLoop) {
-  if (!CERTIGEO_COUNT_MALLOC) GTEST_SKIP() << "malloc is AddressSanitizer's in this build";
+  if (!CERTIGEO_COUNT_MALLOC) GTEST_SKIP() << "malloc is the sanitizer's in this build";
   auto rng = TestRng();
   // Sparse and dense coefficients (the per-entry and the factored Schur paths), block orders
   // on both sides of 20, 40 and 100 (Eigen, BLAS and LAPACK kernels, Lanczos step lengths),

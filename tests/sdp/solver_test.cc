@@ -188,6 +188,21 @@ TEST(Solver, InvalidInputIsReported) {
   EXPECT_EQ(Solve(p, negative_threads).status, Status::InvalidInput);
 }
 
+// Settings::threads = 1 against 2: both solved, the same objective to round-off, and the
+// two-thread certificate checks out.
+void ExpectSameAnswerOnOneAndTwoThreads(const ConicProblem& p) {
+  Settings one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const Solution a = Solve(p, one);
+  const Solution b = Solve(p, two);
+  ASSERT_EQ(a.status, Status::Solved) << a.message;
+  ASSERT_EQ(b.status, Status::Solved) << b.message;
+  EXPECT_NEAR(b.cert.primal_obj, a.cert.primal_obj, 1e-7 * (1.0 + std::abs(a.cert.primal_obj)));
+  std::string why;
+  EXPECT_TRUE(VerifyCertificate(p, b, two, &why)) << why;
+}
+
 // A Schur system of order >= 1000 is factored and assembled by the solver's thread team
 // (Settings::threads): the same answer as on one thread, to round-off, and a certificate that
 // checks out.  One n x n block, m equalities: A_1 = I, the others two entries each, one of them
@@ -215,16 +230,7 @@ TEST(Solver, ThreadTeamGivesTheSingleThreadAnswer) {
   BlockMatrix I = BlockMatrix::Zeros(p.cones);
   I.blocks[0].setIdentity();
   for (int k = 0; k < m; ++k) p.c[k] = Inner(p.cones, p.A[k], I);
-  Settings one, two;
-  one.threads = 1;
-  two.threads = 2;
-  const Solution a = Solve(p, one);
-  const Solution b = Solve(p, two);
-  ASSERT_EQ(a.status, Status::Solved) << a.message;
-  ASSERT_EQ(b.status, Status::Solved) << b.message;
-  EXPECT_NEAR(b.cert.primal_obj, a.cert.primal_obj, 1e-7 * (1.0 + std::abs(a.cert.primal_obj)));
-  std::string why;
-  EXPECT_TRUE(VerifyCertificate(p, b, two, &why)) << why;
+  ExpectSameAnswerOnOneAndTwoThreads(p);
 }
 
 // A PSD block of order >= 300 starts the team too (its dense products split by columns): the
@@ -254,16 +260,7 @@ TEST(Solver, ThreadTeamOnALargeBlockGivesTheSingleThreadAnswer) {
     }
   }
   p.Normalize();
-  Settings one, two;
-  one.threads = 1;
-  two.threads = 2;
-  const Solution a = Solve(p, one);
-  const Solution b = Solve(p, two);
-  ASSERT_EQ(a.status, Status::Solved) << a.message;
-  ASSERT_EQ(b.status, Status::Solved) << b.message;
-  EXPECT_NEAR(b.cert.primal_obj, a.cert.primal_obj, 1e-7 * (1.0 + std::abs(a.cert.primal_obj)));
-  std::string why;
-  EXPECT_TRUE(VerifyCertificate(p, b, two, &why)) << why;
+  ExpectSameAnswerOnOneAndTwoThreads(p);
 }
 
 TEST(Solver, VerifierRejectsTamperedCertificates) {

@@ -331,7 +331,7 @@ def _same_structure(blocks: list[np.ndarray], ref: list[np.ndarray], name: str) 
 
 def solve_sdp(problem: str | os.PathLike | None = None, *, C=None, A=None, b=None, c=None,
               F=None, max_iter: int = 100, time_limit: float = 0.0, tol_gap: float = 1e-8,
-              tol_feas: float = 1e-8, verbose: bool = False) -> Result:
+              tol_feas: float = 1e-8, verbose: bool = False, threads: int = 0) -> Result:
     """Solves an SDP with certigeo's interior-point solver and verifies the certificate.
 
     Three ways to give the problem (docs/sdp.md for the conventions):
@@ -348,13 +348,18 @@ def solve_sdp(problem: str | os.PathLike | None = None, *, C=None, A=None, b=Non
     of ``certigeo sdp --json`` (status, primal_objective, dual_objective, gap_rel, residuals,
     min eigenvalues, safe bounds, certificate_verified...) plus ``y``, ``X`` and ``Z`` (lists of
     blocks) and ``objective``.  ``certified`` is True iff the certificate verified.
+
+    ``threads``: threads for a large solve (Schur system of order >= 1000 or a PSD block of
+    order >= 300; docs/sdp.md, Threads): 0 = all cores, 1 = the calling thread only.
     """
     if not isinstance(max_iter, (int, np.integer)) or max_iter <= 0:
         raise ValueError(f"max_iter must be a positive integer, got {max_iter!r}")
+    if not isinstance(threads, (int, np.integer)) or isinstance(threads, bool) or threads < 0:
+        raise ValueError(f"threads must be a non-negative integer, got {threads!r}")
     settings = {"max_iter": int(max_iter), "time_limit_s": _scalar(time_limit, "time_limit"),
                 "tol_gap_rel": _scalar(tol_gap, "tol_gap", positive=True),
                 "tol_feas": _scalar(tol_feas, "tol_feas", positive=True),
-                "verbose": bool(verbose)}
+                "verbose": bool(verbose), "threads": int(threads)}
     standard = C is not None or A is not None or b is not None
     sdpa = c is not None or F is not None
     if sum([problem is not None, standard, sdpa]) != 1:

@@ -68,9 +68,10 @@ Reply SolveProblemText(const std::string& problem_text, double time_limit_s, int
 }
 
 certigeo::sdp::Settings MakeSettings(int max_iter, double time_limit_s, double tol_gap_rel,
-                                     double tol_feas, bool verbose) {
+                                     double tol_feas, bool verbose, int threads) {
   certigeo::sdp::Settings s;
   s.max_iter = max_iter;
+  s.threads = threads;
   s.time_limit_s = time_limit_s;
   s.tol_gap_rel = tol_gap_rel;
   s.tol_feas = tol_feas;
@@ -118,9 +119,9 @@ SdpReply ToSdpReply(const certigeo::api::SdpResponse& r,
 }
 
 SdpReply SolveSdpaFileText(const std::string& path, int max_iter, double time_limit_s,
-                           double tol_gap_rel, double tol_feas, bool verbose) {
+                           double tol_gap_rel, double tol_feas, bool verbose, int threads) {
   const certigeo::sdp::Settings settings =
-      MakeSettings(max_iter, time_limit_s, tol_gap_rel, tol_feas, verbose);
+      MakeSettings(max_iter, time_limit_s, tol_gap_rel, tol_feas, verbose, threads);
   certigeo::api::SdpResponse r;
   {
     py::gil_scoped_release release;
@@ -189,7 +190,7 @@ certigeo::sdp::SparseBlockMatrix ReadBlocks(const std::vector<certigeo::sdp::Con
 SdpReply SolveConic(const std::vector<std::pair<std::string, int>>& cone_specs, const Dense& c,
                     const std::vector<Dense>& a0, const std::vector<std::vector<Dense>>& a,
                     int max_iter, double time_limit_s, double tol_gap_rel, double tol_feas,
-                    bool verbose) {
+                    bool verbose, int threads) {
   certigeo::sdp::ConicProblem problem;
   for (const auto& [kind, dim] : cone_specs) {
     certigeo::sdp::Cone cone;
@@ -207,7 +208,7 @@ SdpReply SolveConic(const std::vector<std::pair<std::string, int>>& cone_specs, 
     problem.A.push_back(ReadBlocks(problem.cones, a[i], "A[" + std::to_string(i) + "]"));
   }
   const certigeo::sdp::Settings settings =
-      MakeSettings(max_iter, time_limit_s, tol_gap_rel, tol_feas, verbose);
+      MakeSettings(max_iter, time_limit_s, tol_gap_rel, tol_feas, verbose, threads);
   certigeo::api::SdpResponse r;
   {
     py::gil_scoped_release release;
@@ -273,11 +274,11 @@ PYBIND11_MODULE(_core, m) {
 
   m.def("solve_sdpa_file", &SolveSdpaFileText, py::arg("path"), py::arg("max_iter") = 100,
         py::arg("time_limit_s") = 0.0, py::arg("tol_gap_rel") = 1e-8, py::arg("tol_feas") = 1e-8,
-        py::arg("verbose") = false,
+        py::arg("verbose") = false, py::arg("threads") = 0,
         "api::SolveSdpaFile -> (outcome, result JSON, error, solution JSON {y, X, Z})");
   m.def("solve_conic", &SolveConic, py::arg("cones"), py::arg("c"), py::arg("A0"), py::arg("A"),
         py::arg("max_iter") = 100, py::arg("time_limit_s") = 0.0, py::arg("tol_gap_rel") = 1e-8,
-        py::arg("tol_feas") = 1e-8, py::arg("verbose") = false,
+        py::arg("tol_feas") = 1e-8, py::arg("verbose") = false, py::arg("threads") = 0,
         "api::SolveSdp on min c'y s.t. sum y_i A_i - A0 in K (SDPA convention); cones is a list "
         "of (kind, dim), matrices are lists of dense blocks");
 

@@ -93,6 +93,7 @@ def test_sdpa_form_and_mixed_blocks():
     (dict(C=np.eye(2) * np.nan, A=[np.eye(2)], b=[1.0]), "finite"),
     (dict(c=[1.0], F=[np.eye(2)]), "c must have shape"),
     (dict(problem=SDPLIB / "control1.dat-s", max_iter=0), "max_iter"),
+    (dict(problem=SDPLIB / "control1.dat-s", threads=-1), "threads"),
 ])
 def test_sdp_validation(kwargs, message):
     with pytest.raises(ValueError, match=message):
@@ -117,3 +118,10 @@ def test_blas_kernels_report():
         assert k["core"] == "Prescott"
         assert k["suggested_openblas_coretype"] in ("Haswell", "SkylakeX")
 
+
+def test_threads_argument_reaches_the_solver():
+    # theta1 starts no thread (its Schur system is small): any count gives the same bits.
+    one = certigeo.solve_sdp(SDPLIB / "theta1.dat-s", threads=1)
+    two = certigeo.solve_sdp(SDPLIB / "theta1.dat-s", threads=2)
+    assert one.certified and two.certified
+    assert one.primal_objective == two.primal_objective

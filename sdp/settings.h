@@ -25,10 +25,11 @@ struct Settings {
   /// Box on |y_i| known to the caller (0 = unknown).  Used to make the safe bound valid even when
   /// the standard-form residual cannot be repaired exactly.
   double y_bound = 0.0;
-  /// Threads for the large dense kernels of one solve (the Cholesky factorization of a Schur
-  /// complement of order >= 1000): 0 = the hardware's concurrency, 1 = the calling thread only.
-  /// Smaller problems always run on the calling thread, so a branch and bound that solves
-  /// several relaxations at once from its own workers is not affected.
+  /// Threads for the large dense kernels of one solve (a Schur complement of order >= 1000, a
+  /// PSD block of order >= 300; docs/sdp.md, Threads): 0 = the hardware's concurrency, 1 = the
+  /// calling thread only; at most 16.  Smaller problems always run on the calling thread, so a
+  /// branch and bound that solves several relaxations at once from its own workers is not
+  /// affected.
   int threads = 0;
 
   /// Returns false and explains in *why when a field is out of range.

@@ -26,7 +26,9 @@ class Solver {
   Solver(Solver&&) noexcept;
   Solver& operator=(Solver&&) noexcept;
 
-  /// Prepares workspaces for `problem` (which must stay alive until the next Setup()).
+  /// Prepares workspaces for `problem` (which must stay alive until the next Setup()).  For a
+  /// large problem (Settings::threads) this also starts the solver's helper threads, which live
+  /// as long as the Solver: do not use it in a child process after fork().
   /// Returns false and explains in *why if the problem or settings are invalid.
   bool Setup(const ConicProblem& problem, const Settings& settings, std::string* why);
   /// Solves the problem given to Setup(); the certificate is computed by ComputeCertificate().

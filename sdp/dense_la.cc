@@ -94,8 +94,8 @@ void GemmColumns(const GemmSplit& g, int j0, int j1) {
 
 void GemmPart(void* context, int t, int parts) {
   const auto& g = *static_cast<const GemmSplit*>(context);
-  GemmColumns(g, static_cast<int>(static_cast<long>(g.n) * t / parts),
-              static_cast<int>(static_cast<long>(g.n) * (t + 1) / parts));
+  GemmColumns(g, static_cast<int>(EvenPartBegin(g.n, t, parts)),
+              static_cast<int>(EvenPartBegin(g.n, t + 1, parts)));
 }
 
 }  // namespace

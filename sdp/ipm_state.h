@@ -9,9 +9,10 @@
 #include "sdp/compiled_problem.h"
 #include "sdp/cones.h"
 #include "sdp/lanczos.h"
-#include "sdp/thread_team.h"
 
 namespace certigeo::sdp::internal {
+
+class ThreadTeam;  // sdp/thread_team.h
 
 /// Per-block scaling data of the current iterate.
 struct BlockScaling {
@@ -40,7 +41,8 @@ struct BlockScaling {
   double step_lo_x = 0.0, step_lo_z = 0.0;  // MaxSteps: lower bounds of the block's steps
   Eigen::MatrixXd sub, tmp;                 // Schur scratch for vector cones
   Eigen::MatrixXd schur_u, schur_b, schur_s;  // PSD, factored_schur: AddPsdSchurFactored scratch
-  // PSD, AddPsdSchur split over a thread team: two n x n scratch matrices per helper thread.
+  // PSD, AddPsdSchur split over a thread team: two scratch matrices per helper thread (k x n
+  // panels for the per-entry formula, n x n when a coef takes the dense path).
   std::vector<Eigen::MatrixXd> team_work;
   Eigen::VectorXd v1, v2, v3;               // SOC scratch
 };

@@ -12,6 +12,7 @@
 #include "sdp/ipm_state.h"
 #include "sdp/lanczos.h"
 #include "sdp/schur.h"
+#include "sdp/thread_team.h"
 
 namespace certigeo::sdp::internal {
 
@@ -354,15 +355,12 @@ struct SchurTeamTask {
 
 void AddPsdSchurPart(void* context, int t, int parts) {
   const auto& task = *static_cast<const SchurTeamTask*>(context);
-  const size_t nc = task.block->coefs.size();
-  const auto cut = [&](int i) {
-    if (i >= parts) return nc;
-    return static_cast<size_t>(
-        std::lround(static_cast<double>(nc) * std::sqrt(static_cast<double>(i) / parts)));
-  };
+  const long nc = static_cast<long>(task.block->coefs.size());
   Eigen::MatrixXd* w1 = t == 0 ? &task.sc->work1 : &task.sc->team_work[2 * (t - 1)];
   Eigen::MatrixXd* w2 = t == 0 ? &task.sc->work2 : &task.sc->team_work[2 * (t - 1) + 1];
-  AddPsdSchurColumns(*task.block, *task.X, *task.Zinv, cut(t), cut(t + 1), task.M, w1, w2);
+  AddPsdSchurColumns(*task.block, *task.X, *task.Zinv,
+                     static_cast<size_t>(TriangularPartBegin(nc, t, parts)),
+                     static_cast<size_t>(TriangularPartBegin(nc, t + 1, parts)), task.M, w1, w2);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #endif
 
 #include "sdp/dense_la.h"
+#include "sdp/thread_team.h"
 
 extern "C" {
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info);
@@ -434,8 +435,8 @@ struct PanelStep {
 // Columns [c0, c1) of part t: the triangular solve costs the same per column.
 void SolvePanelPart(void* context, int t, int parts) {
   const auto& p = *static_cast<const PanelStep*>(context);
-  const int c0 = static_cast<int>(static_cast<long>(p.r) * t / parts);
-  const int c1 = static_cast<int>(static_cast<long>(p.r) * (t + 1) / parts);
+  const int c0 = static_cast<int>(EvenPartBegin(p.r, t, parts));
+  const int c1 = static_cast<int>(EvenPartBegin(p.r, t + 1, parts));
   if (c1 <= c0) return;
   const char side = 'L', uplo = 'U', trans = 'T', diag = 'N';
   const int w = c1 - c0;
@@ -449,11 +450,8 @@ void SolvePanelPart(void* context, int t, int parts) {
 // c1^2 - c0^2 work, so the split points sit at r sqrt(t / parts).
 void UpdateTrailingPart(void* context, int t, int parts) {
   const auto& p = *static_cast<const PanelStep*>(context);
-  const auto cut = [&](int i) {
-    return static_cast<int>(std::lround(p.r * std::sqrt(static_cast<double>(i) / parts)));
-  };
-  const int c0 = t == 0 ? 0 : cut(t);
-  const int c1 = t + 1 == parts ? p.r : cut(t + 1);
+  const int c0 = static_cast<int>(TriangularPartBegin(p.r, t, parts));
+  const int c1 = static_cast<int>(TriangularPartBegin(p.r, t + 1, parts));
   if (c1 <= c0) return;
   const int w = c1 - c0;
   const double* u12 = p.a + p.k + static_cast<long>(p.k + p.b) * p.n;  // b x r, lda n

@@ -7,9 +7,10 @@
 #include <Eigen/Core>
 
 #include "sdp/compiled_problem.h"
-#include "sdp/thread_team.h"
 
 namespace certigeo::sdp::internal {
+
+class ThreadTeam;  // sdp/thread_team.h
 
 /// Adds the HKM contribution of a PSD block: M_ij += <A_i, X A_j Z^-1>.
 /// `work` is n x n scratch.

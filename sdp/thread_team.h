@@ -10,6 +10,7 @@
 #pragma once
 
 #include <atomic>
+#include <cmath>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
@@ -58,5 +59,17 @@ class ThreadTeam {
 /// Threads a solve may use for its large kernels: `requested` when positive, else the
 /// hardware's concurrency (at least 1, at most 16).
 int ResolveThreads(int requested);
+
+/// Where part t of `parts` starts when [0, total) is split into equal ranges (part t covers
+/// [EvenPartBegin(t), EvenPartBegin(t + 1))).
+inline long EvenPartBegin(long total, int t, int parts) { return total * t / parts; }
+
+/// The same for work that grows linearly along the range (item i costs ~i, as the pairs of a
+/// triangle): part t starts at total sqrt(t / parts), so the parts cost about the same.
+inline long TriangularPartBegin(long total, int t, int parts) {
+  if (t <= 0) return 0;
+  if (t >= parts) return total;
+  return std::lround(static_cast<double>(total) * std::sqrt(static_cast<double>(t) / parts));
+}
 
 }  // namespace certigeo::sdp::internal

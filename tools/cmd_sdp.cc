@@ -75,7 +75,8 @@ void RegisterSdpCommand(CLI::App* app, int* exit_code) {
   cmd->add_flag("!--no-extended-precision", args->settings.extended_precision,
                 "after a numerical_error, do not re-solve in 113-bit floating point");
   cmd->add_option("--threads", args->settings.threads,
-                  "threads for a Schur system of order >= 1000 (0 = all cores, 1 = one)")
+                  "threads for a large solve: Schur system of order >= 1000 or a PSD block of "
+                  "order >= 300 (0 = all cores, 1 = one)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });

@@ -193,16 +193,24 @@ Row RunOne(const BenchProblem& bp, int repeat, const std::string& csdp, const fs
   // phase on one side of the ratio).  certigeo is an in-process solver that the branch and
   // bound calls thousands of times in a row, so its caches are warm in use; a CSDP process
   // just before evicts them and adds ~0.3 ms to a 1 ms solve (measured on rand22), an artefact
-  // of the comparison.  So a short solve is repeated kWarmRuns times untimed before its timed
-  // run.  A CSDP run is a fresh process whatever the order.
+  // of the comparison.  Waiting for that process also idles our core, and this host's clock
+  // then takes ~20 ms of work to come back: rand22 solved right after `sleep 0.01` took 1.76 ms,
+  // 1.23 ms after 5 ms of solving, 0.90 ms after 20 ms and 0.84-0.86 ms in a long loop (the
+  // same solves after `true` instead of the sleep: 0.98 ms at once).  So a short solve runs
+  // untimed for at least kWarmSeconds (and kWarmRuns times) before its timed run, as it does in
+  // a branch and bound.  CSDP is not penalized the other way: its process starts right after
+  // our timed solve, on a busy core.  A CSDP run is a fresh process whatever the order.
   constexpr int kWarmRuns = 2;
+  constexpr double kWarmSeconds = 0.03;
   constexpr double kWarmUpBelowSeconds = 0.05;
   std::vector<double> cg_t, cs_t;
   bool cg_big = false, cs_big = false;
   for (int r = 0; r < repeat && !(cg_big && (cs_big || !row.has_csdp)); ++r) {
     if (!cg_big) {
       const bool warm = r > 0 && cg_t.front() < kWarmUpBelowSeconds;
-      for (int w = 0; warm && w < kWarmRuns; ++w) (void)sdp::Solve(bp.problem, settings);
+      const auto w0 = Clock::now();
+      for (int w = 0; warm && (w < kWarmRuns || Seconds(w0, Clock::now()) < kWarmSeconds); ++w)
+        (void)sdp::Solve(bp.problem, settings);
       const auto t0 = Clock::now();
       const sdp::Solution sol = sdp::Solve(bp.problem, settings);
       cg_t.push_back(Seconds(t0, Clock::now()));

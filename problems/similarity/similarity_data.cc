@@ -10,6 +10,14 @@ namespace certigeo::similarity {
 
 namespace {
 
+// Spread() from the scatter matrix sum (p - mean)(p - mean)' of the points.
+double SpreadOfScatter(const Eigen::Matrix3d& scatter) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(scatter);
+  const Eigen::Vector3d ev = es.eigenvalues().cwiseMax(0.0);
+  if (!(ev[2] > 0.0)) return 0.0;
+  return std::sqrt(ev[1] / ev[2]);
+}
+
 // Ratio of the second to the largest singular value of the centred point cloud: ~0 when the
 // points lie on a line.
 double Spread(const Points& pts, const std::vector<int>& idx) {
@@ -18,10 +26,7 @@ double Spread(const Points& pts, const std::vector<int>& idx) {
   mean /= static_cast<double>(idx.size());
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (int i : idx) cov += (pts[i] - mean) * (pts[i] - mean).transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-  const Eigen::Vector3d ev = es.eigenvalues().cwiseMax(0.0);
-  if (!(ev[2] > 0.0)) return 0.0;
-  return std::sqrt(ev[1] / ev[2]);
+  return SpreadOfScatter(cov);
 }
 
 }  // namespace
@@ -86,20 +91,42 @@ std::vector<int> InlierSet(const SimilarityData& data, const SimilarityModel& mo
 }
 
 bool FitSimilarity(const SimilarityData& data, const std::vector<int>& idx, SimilarityModel* out) {
-  if (idx.size() < 3 || Spread(data.source, idx) < 1e-9) return false;
-  Eigen::Matrix3Xd src(3, idx.size()), dst(3, idx.size());
-  for (size_t k = 0; k < idx.size(); ++k) {
-    src.col(static_cast<Eigen::Index>(k)) = data.source[idx[k]];
-    dst.col(static_cast<Eigen::Index>(k)) = data.target[idx[k]];
+  if (idx.size() < 3) return false;
+  // Umeyama's least-squares similarity (1991), on fixed-size 3x3 sums.  Eigen::umeyama does the
+  // same arithmetic on 3 x k copies of the points and forms the covariance by its blocked
+  // general matrix product, where `certigeo bench similarity` spent 11% of its samples (the
+  // search refits at every node).  One pass here also gives the source scatter of the
+  // degeneracy test, with the same mean and sums as Spread(), so the test decides as before.
+  const double k = static_cast<double>(idx.size());
+  Eigen::Vector3d mean_src = Eigen::Vector3d::Zero(), mean_dst = Eigen::Vector3d::Zero();
+  for (int i : idx) {
+    mean_src += data.source[i];
+    mean_dst += data.target[i];
   }
-  const Eigen::Matrix4d T = Eigen::umeyama(src, dst, /*with_scaling=*/true);
-  const Eigen::Matrix3d sR = T.topLeftCorner<3, 3>();
-  const double s = std::cbrt(sR.determinant());
+  mean_src /= k;
+  mean_dst /= k;
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();  // source against itself, as in Spread()
+  Eigen::Matrix3d sigma = Eigen::Matrix3d::Zero();    // target against source
+  double var_src = 0.0;
+  for (int i : idx) {
+    const Eigen::Vector3d ds = data.source[i] - mean_src;
+    scatter += ds * ds.transpose();
+    sigma.noalias() += (data.target[i] - mean_dst) * ds.transpose();
+    var_src += ds.squaredNorm();
+  }
+  if (SpreadOfScatter(scatter) < 1e-9) return false;
+  sigma /= k;
+  var_src /= k;
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sigma, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Vector3d sign = Eigen::Vector3d::Ones();
+  if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0.0) sign[2] = -1.0;
+  const Eigen::Matrix3d R = svd.matrixU() * sign.asDiagonal() * svd.matrixV().transpose();
+  const double s = svd.singularValues().dot(sign) / var_src;
   if (!(s > 0.0) || !std::isfinite(s)) return false;
-  out->R = sR / s;
+  out->R = R;
   out->scale = std::clamp(s, data.scale_min, data.scale_max);
   // With a clamped scale, the best translation is the centroid difference.
-  out->t = dst.rowwise().mean() - out->scale * out->R * src.rowwise().mean();
+  out->t = mean_dst - out->scale * out->R * mean_src;
   return true;
 }
 

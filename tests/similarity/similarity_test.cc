@@ -1,7 +1,9 @@
 // The similarity module end to end: planted outliers, bound validity, formulations, bad input.
 #include <algorithm>
+#include <random>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "problems/similarity/incumbent_search.h"
@@ -275,6 +277,56 @@ double SumSquares(const SimilarityData& d, const SimilarityModel& m, const std::
   double s = 0.0;
   for (int i : idx) s += (m.Apply(d.source[i]) - d.target[i]).squaredNorm();
   return s;
+}
+
+// FitSimilarity is a hand-written Umeyama (fixed-size sums, for speed): it must agree with
+// Eigen::umeyama, on noisy scenes, on nearly planar ones and on data whose covariance has a
+// negative determinant (the reflection case, where the sign fix matters), and keep refusing
+// collinear subsets.
+TEST(SimilarityFit, MatchesEigenUmeyama) {
+  auto rng = TestRng();
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int trial = 0; trial < 30; ++trial) {
+    const int n = 3 + trial;
+    SimilarityData d;
+    d.epsilon = 0.1;
+    d.scale_min = 1e-3;
+    d.scale_max = 1e3;
+    const Eigen::Matrix3d R = Eigen::Quaterniond::UnitRandom().toRotationMatrix();
+    const double flat = trial % 3 == 1 ? 1e-4 : 1.0;      // nearly planar clouds
+    const double flip = trial % 3 == 2 ? -1.0 : 1.0;      // mirrored targets: reflection case
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d u(normal(rng), normal(rng), flat * normal(rng));
+      Eigen::Vector3d v = 2.5 * R * u + Eigen::Vector3d(1.0, -2.0, 0.5);
+      v.x() *= flip;
+      d.source.push_back(u);
+      d.target.push_back(v + 0.05 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng)));
+    }
+    std::vector<int> idx(n);
+    for (int i = 0; i < n; ++i) idx[i] = i;
+    SimilarityModel m;
+    ASSERT_TRUE(FitSimilarity(d, idx, &m)) << trial;
+    Eigen::Matrix3Xd src(3, n), dst(3, n);
+    for (int i = 0; i < n; ++i) {
+      src.col(i) = d.source[i];
+      dst.col(i) = d.target[i];
+    }
+    const Eigen::Matrix4d T = Eigen::umeyama(src, dst, /*with_scaling=*/true);
+    const double s = std::cbrt(T.topLeftCorner<3, 3>().determinant());
+    EXPECT_NEAR(m.scale, s, 1e-9 * s) << trial;
+    EXPECT_LT((m.R - T.topLeftCorner<3, 3>() / s).norm(), 1e-9) << trial;
+    EXPECT_LT((m.t - T.topRightCorner<3, 1>()).norm(), 1e-9 * (1.0 + m.t.norm())) << trial;
+    EXPECT_NEAR(m.R.determinant(), 1.0, 1e-12) << trial;
+  }
+  SimilarityData line;
+  line.epsilon = 0.1;
+  for (int i = 0; i < 5; ++i) {
+    line.source.push_back(Eigen::Vector3d(i, 2.0 * i, -i));
+    line.target.push_back(Eigen::Vector3d(i, 0.0, 1.0));
+  }
+  SimilarityModel m;
+  EXPECT_FALSE(FitSimilarity(line, {0, 1, 2, 3, 4}, &m));
+  EXPECT_FALSE(FitSimilarity(line, {0, 1}, &m));
 }
 
 TEST(SimilarityRefine, LmiLeastSquaresMatchesUmeyamaOnCleanData) {

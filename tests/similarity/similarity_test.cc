@@ -144,6 +144,32 @@ TEST(SimilarityModule, BoundsNeverExceedTheGroundTruthOnConsistentNodes) {
   }
 }
 
+// The relaxation comes out normalized (relaxation.cc writes the residual cones' entries
+// straight into new parts and normalizes once), so sdp::Solve takes it without a copy, and
+// valid, for both formulations, with and without the LMI, with fixed and free points.
+TEST(SimilarityRelaxation, IsNormalizedAndValid) {
+  auto rng = TestRng();
+  const auto scene = PlantedScene(rng, 20, 0.3);
+  std::vector<bnb::Fix> state(20, bnb::Fix::Free);
+  for (int i = 0; i < 20; i += 4) state[i] = bnb::Fix::Zero;
+  for (int i = 1; i < 20; i += 5) state[i] = bnb::Fix::One;
+  for (Formulation f : {Formulation::PerPointBigM, Formulation::Faithful}) {
+    for (bool lmi : {true, false}) {
+      RelaxationOptions ro;
+      ro.formulation = f;
+      ro.use_lmi = lmi;
+      RelaxationLayout layout;
+      const sdp::ConicProblem p = BuildRelaxation(scene.data, state, ro, &layout);
+      std::string why;
+      EXPECT_TRUE(p.Validate(&why)) << why;
+      EXPECT_TRUE(p.IsNormalized());
+      // 20 points, 4 fixed as outliers: one residual cone for each of the other 16.
+      const int lmi_blocks = lmi ? 1 : 0;
+      EXPECT_EQ(static_cast<int>(p.cones.size()), lmi_blocks + 1 + 16);
+    }
+  }
+}
+
 TEST(SimilarityRelaxation, YBoundHoldsForTheTruthAndTheRelaxedOptimum) {
   // layout.y_bound turns the solver's safe lower bound into a proof, so it must bound every
   // feasible y: the planted similarity (S = sR, t, alpha = s) and the relaxation's optimum.

@@ -102,6 +102,32 @@ void ChooseSchurPaths(CompiledBlock* block) {
   }
 }
 
+// Nonnegative blocks: B' diag(h) B by rows (sum of nnz_r^2 multiply-adds) when that is under a
+// quarter of the dense product's dim nc^2 (which runs at several times the speed per flop).
+void ChooseDiagonalSchurPath(CompiledBlock* block) {
+  const Eigen::MatrixXd& B = block->dense_coefs;
+  const Eigen::Index dim = B.rows(), nc = B.cols();
+  std::vector<int> start(static_cast<size_t>(dim) + 1, 0);
+  double sparse_cost = 0.0;
+  for (Eigen::Index r = 0; r < dim; ++r) {
+    int nnz = 0;
+    for (Eigen::Index j = 0; j < nc; ++j) nnz += B(r, j) != 0.0 ? 1 : 0;
+    start[static_cast<size_t>(r) + 1] = start[static_cast<size_t>(r)] + nnz;
+    sparse_cost += static_cast<double>(nnz) * nnz;
+  }
+  const double dense_cost = static_cast<double>(dim) * static_cast<double>(nc) * static_cast<double>(nc);
+  block->diag_row_start.clear();
+  block->diag_row_entries.clear();
+  if (!(4.0 * sparse_cost < dense_cost)) return;
+  block->diag_row_entries.reserve(static_cast<size_t>(start.back()));
+  for (Eigen::Index r = 0; r < dim; ++r) {
+    for (Eigen::Index j = 0; j < nc; ++j) {
+      if (B(r, j) != 0.0) block->diag_row_entries.emplace_back(static_cast<int>(j), B(r, j));
+    }
+  }
+  block->diag_row_start = std::move(start);
+}
+
 }  // namespace
 
 CompiledProblem Compile(const ConicProblem& problem) {
@@ -169,6 +195,7 @@ CompiledProblem Compile(const ConicProblem& problem) {
         for (const auto& e : block.coefs[j].upper) block.dense_coefs(e.row, j) = e.value;
       }
       const size_t nc = block.coefs.size();
+      if (block.cone.kind == ConeKind::Nonnegative) ChooseDiagonalSchurPath(&block);
       block.schur_offset.clear();
       if (block.cone.kind != ConeKind::Zero) block.schur_offset.reserve(nc * (nc + 1) / 2);
       // Zero blocks enter the Schur system through Bz, not through these offsets.

@@ -5,6 +5,7 @@
 // that touch it, with their entries expanded as the loop needs them.  Built once per Setup().
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -66,6 +67,14 @@ struct CompiledBlock {
   /// Vector cones: for each pair p <= q of coefs (q outer, p inner), the offset of the Schur
   /// entry M(min(var_p, var_q), max(..)) in the column-major m x m matrix.
   std::vector<long> schur_offset;
+  /// Nonnegative blocks whose rows are sparse (the sum over rows of nnz^2 is under a quarter
+  /// of dim nc^2): dense_coefs by rows, row r's (coef index, value) pairs at
+  /// [diag_row_start[r], diag_row_start[r + 1]) of diag_row_entries, coef indices increasing.
+  /// AddDiagonalSchur then forms B' diag(h) B from these instead of a dense product: the LP
+  /// block of a branch-and-bound relaxation (two rows per binary) made that product cubic.
+  /// Empty when the block takes the dense product.
+  std::vector<int> diag_row_start;
+  std::vector<std::pair<int, double>> diag_row_entries;
 };
 
 struct CompiledProblem {

@@ -301,8 +301,29 @@ void AddSocSchur(const CompiledBlock& block, const Eigen::VectorXd& u, double in
 
 void AddDiagonalSchur(const CompiledBlock& block, const Eigen::VectorXd& h, Eigen::MatrixXd* M,
                       Eigen::MatrixXd* sub, Eigen::MatrixXd* tmp) {
-  tmp->noalias() = h.asDiagonal() * block.dense_coefs;
-  sub->noalias() = block.dense_coefs.transpose() * (*tmp);
+  if (block.diag_row_start.empty()) {
+    tmp->noalias() = h.asDiagonal() * block.dense_coefs;
+    sub->noalias() = block.dense_coefs.transpose() * (*tmp);
+  } else {
+    // sub(p, q) = sum_r B(r, p) (h_r B(r, q)) over the rows where both are nonzero, each term
+    // formed as the dense product forms it; only the upper triangle (p <= q) is read below.
+    sub->setZero();
+    const auto& entries = block.diag_row_entries;
+    const int rows = static_cast<int>(block.diag_row_start.size()) - 1;
+    for (int r = 0; r < rows; ++r) {
+      const int begin = block.diag_row_start[static_cast<size_t>(r)];
+      const int end = block.diag_row_start[static_cast<size_t>(r) + 1];
+      const double hr = h[r];
+      for (int b = begin; b < end; ++b) {
+        const auto [q, vq] = entries[static_cast<size_t>(b)];
+        const double hv = hr * vq;
+        for (int a = begin; a <= b; ++a) {  // coef indices increase along a row: p <= q
+          const auto [p, vp] = entries[static_cast<size_t>(a)];
+          (*sub)(p, q) += vp * hv;
+        }
+      }
+    }
+  }
   ScatterUpper(block, *sub, 1.0, M);
 }
 

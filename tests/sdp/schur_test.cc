@@ -1,5 +1,6 @@
 // The Schur matrix's Cholesky factor and solves: own loops below kSchurLapackMinDim, LAPACK
 // from it.  Both must solve SPD systems to round-off and refuse indefinite matrices.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -185,6 +186,51 @@ TEST(SchurCholesky, TeamFactorMatchesLapackOnLargeOrders) {
   Eigen::MatrixXd A = LargeSpd(rng, n);
   A(n - 1, n - 1) = -1.0;
   EXPECT_FALSE(CholeskyUpper(&A, &team));
+}
+
+// B' diag(h) B for a Nonnegative block: the by-rows path (sparse rows, as in the LP block of
+// a branch-and-bound relaxation: two rows per binary) must give the dense product's numbers,
+// and the choice must follow the rows' sparsity.
+TEST(DiagonalSchur, SparseRowsGiveTheDenseProduct) {
+  auto rng = TestRng();
+  std::uniform_real_distribution<double> u(0.5, 2.0);
+  for (const bool sparse : {true, false}) {
+    const int nbin = 30;
+    ConicProblem p;
+    const int dim = 2 + 2 * nbin;
+    p.cones.push_back({ConeKind::Nonnegative, dim});
+    p.A.resize(1 + nbin);
+    p.c = Eigen::VectorXd::Ones(1 + nbin);
+    p.A[0].Add(0, 0, 0, u(rng));  // a shared variable in rows 0 and 1 (alpha)
+    p.A[0].Add(0, 1, 1, -u(rng));
+    for (int k = 0; k < nbin; ++k) {  // binary k in rows 2 + 2k and 3 + 2k
+      p.A[1 + k].Add(0, 2 + 2 * k, 2 + 2 * k, u(rng));
+      p.A[1 + k].Add(0, 3 + 2 * k, 3 + 2 * k, -u(rng));
+      if (!sparse) {
+        for (int r = 0; r < dim; r += 2) p.A[1 + k].Add(0, r + 1, r + 1, 0.25 * u(rng));
+      }
+      p.A[1 + k].Add(0, 0, 0, 0.5 * u(rng));  // every variable also in row 0: pairs share it
+    }
+    p.A0.Add(0, 0, 0, 1.0);
+    p.Normalize();
+    const CompiledProblem cp = Compile(p);
+    const CompiledBlock& block = cp.blocks[0];
+    EXPECT_EQ(block.diag_row_start.empty(), !sparse);
+    Eigen::VectorXd h(dim);
+    for (int r = 0; r < dim; ++r) h[r] = u(rng);
+    const int nc = static_cast<int>(block.coefs.size());
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(cp.m, cp.m), sub(nc, nc), tmp(dim, nc);
+    AddDiagonalSchur(block, h, &M, &sub, &tmp);
+    const Eigen::MatrixXd& B = block.dense_coefs;
+    const Eigen::MatrixXd want = B.transpose() * h.asDiagonal() * B;
+    for (int q = 0; q < nc; ++q) {
+      for (int pp = 0; pp <= q; ++pp) {
+        const int a = std::min(block.coefs[pp].var, block.coefs[q].var);
+        const int b = std::max(block.coefs[pp].var, block.coefs[q].var);
+        EXPECT_NEAR(M(a, b), want(pp, q), 1e-13 * (1.0 + std::abs(want(pp, q)))) << pp << "," << q;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -115,7 +115,8 @@ void ChooseDiagonalSchurPath(CompiledBlock* block) {
     start[static_cast<size_t>(r) + 1] = start[static_cast<size_t>(r)] + nnz;
     sparse_cost += static_cast<double>(nnz) * nnz;
   }
-  const double dense_cost = static_cast<double>(dim) * static_cast<double>(nc) * static_cast<double>(nc);
+  const double ncd = static_cast<double>(nc);
+  const double dense_cost = static_cast<double>(dim) * ncd * ncd;
   block->diag_row_start.clear();
   block->diag_row_entries.clear();
   if (!(4.0 * sparse_cost < dense_cost)) return;

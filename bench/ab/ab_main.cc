@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
   std::printf("  B/A per round: median %.4f, quartiles %.4f..%.4f, range %.4f..%.4f\n",
               Quantile(ratio, 0.5), Quantile(ratio, 0.25), Quantile(ratio, 0.75),
               Quantile(ratio, 0.0), Quantile(ratio, 1.0));
-  std::printf("  same path: %s\n", it_a == it_b && obj_a == obj_b ? "yes (iterations and objective bit for bit)" : "no");
+  const bool same = it_a == it_b && obj_a == obj_b;
+  std::printf("  same path: %s\n", same ? "yes (iterations and objective bit for bit)" : "no");
   return 0;
 }

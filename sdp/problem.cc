@@ -31,6 +31,11 @@ void SparseBlockMatrix::Add(int block, int row, int col, double value) {
   parts.push_back({block, {{row, col, value}}});
 }
 
+void SparseBlockMatrix::AddInOrder(int block, int row, int col, double value) {
+  if (parts.empty() || parts.back().block != block) parts.push_back({block, {}});
+  parts.back().entries.push_back({row, col, value});
+}
+
 void SparseBlockMatrix::Normalize() {
   std::sort(parts.begin(), parts.end(),
             [](const BlockEntries& a, const BlockEntries& b) { return a.block < b.block; });

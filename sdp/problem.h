@@ -60,6 +60,12 @@ struct SparseBlockMatrix {
 
   /// Adds `value` at (row, col) of `block` (either triangle; duplicates are summed on Normalize).
   void Add(int block, int row, int col, double value);
+  /// Add() for builders that write the blocks in increasing order (each block's entries before
+  /// the next block's): only the last part is looked at, where Add() searches every part for
+  /// `block`, which is quadratic over a build with a block per point.  Meant for a `block` that
+  /// no part but the last has; otherwise it starts a second part for it, which Normalize()
+  /// merges, so the matrix is the same either way.
+  void AddInOrder(int block, int row, int col, double value);
   /// Sorts parts by block and entries by (row, col), upper triangle, sums duplicates, drops zeros.
   void Normalize();
   /// True when Normalize() would change nothing (checked in one pass, no allocation).

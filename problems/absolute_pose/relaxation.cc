@@ -151,7 +151,8 @@ sdp::ConicProblem BuildRelaxation(const AbsolutePoseData& data, const PoseGeomet
       }
     }
   }
-  // Pixel cones: (eps q_3 + M z, A q) in SOC(3), q = R X + t.
+  // Pixel cones: (eps q_3 + M z, A q) in SOC(3), q = R X + t.  Each block b is new, so
+  // AddInOrder: Add() would search every earlier part for b, quadratic in the points.
   for (int i = 0; i < n; ++i) {
     if (state[i] == bnb::Fix::One) continue;
     const int b = block++;
@@ -161,14 +162,14 @@ sdp::ConicProblem BuildRelaxation(const AbsolutePoseData& data, const PoseGeomet
     for (int r = 0; r < 3; ++r) {
       // q_r = sum_c R(r,c) X_c + t_r; row 0 takes eps q_2, rows 1-2 take (A q).
       auto add_q = [&](int var, double scale) {
-        if (r == 2) p.A[var].Add(b, 0, 0, data.epsilon * scale);
-        for (int a = 0; a < 2; ++a) p.A[var].Add(b, a + 1, a + 1, Ai(a, r) * scale);
+        if (r == 2) p.A[var].AddInOrder(b, 0, 0, data.epsilon * scale);
+        for (int a = 0; a < 2; ++a) p.A[var].AddInOrder(b, a + 1, a + 1, Ai(a, r) * scale);
       };
       for (int c = 0; c < 3; ++c) add_q(layout->r_var + 3 * r + c, X[c]);
       add_q(layout->t_var + r, 1.0);
     }
     if (layout->z_var[i] >= 0) {
-      p.A[layout->z_var[i]].Add(b, 0, 0, options.faithful ? global_m : geo.big_m[i]);
+      p.A[layout->z_var[i]].AddInOrder(b, 0, 0, options.faithful ? global_m : geo.big_m[i]);
     }
   }
   // |y|_inf on the feasible set: |R_rc| <= 1 (box rows), so ||R||_2 <= ||R||_F <= 3; the ball

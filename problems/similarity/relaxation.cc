@@ -77,28 +77,24 @@ sdp::ConicProblem BuildRelaxation(const SimilarityData& data, const std::vector<
   for (int i = 0; i < n; ++i) {
     if (state[i] == bnb::Fix::One) continue;
     const int b = block++;
-    // Block b is new: no matrix has a part for it yet, so its entries go into the last part or
-    // start one, as Add() would do after searching every earlier part for b (quadratic in the
-    // number of residual cones: 4% of `certigeo bench similarity`'s samples were in that
-    // search).  The Normalize() below would merge split parts anyway.
-    auto add = [b](sdp::SparseBlockMatrix* a, int row, int col, double value) {
-      if (a->parts.empty() || a->parts.back().block != b) a->parts.push_back({b, {}});
-      a->parts.back().entries.push_back({row, col, value});
-    };
+    // Block b is new, so AddInOrder, not Add(): Add() searched every earlier part for b,
+    // quadratic in the residual cones (4% of `certigeo bench similarity`'s samples).
     // Row/column where the residual r_i = S u_i + t - v_i sits, and where the radius sits.
     const int radius = faithful ? 3 : 0;
     auto res_entry = [&](int r) { return faithful ? std::pair{r, 3} : std::pair{r + 1, r + 1}; };
     p.cones.push_back({faithful ? sdp::ConeKind::PSD : sdp::ConeKind::SecondOrder, 4});
     for (int r = 0; r < 3; ++r) {
       const auto [row, col] = res_entry(r);
-      for (int c = 0; c < 3; ++c) add(&p.A[layout->s_var + 3 * r + c], row, col, data.source[i][c]);
-      add(&p.A[layout->t_var + r], row, col, 1.0);
-      add(&p.A0, row, col, data.target[i][r]);
-      if (faithful) add(&p.A0, r, r, -1.0);
+      for (int c = 0; c < 3; ++c) {
+        p.A[layout->s_var + 3 * r + c].AddInOrder(b, row, col, data.source[i][c]);
+      }
+      p.A[layout->t_var + r].AddInOrder(b, row, col, 1.0);
+      p.A0.AddInOrder(b, row, col, data.target[i][r]);
+      if (faithful) p.A0.AddInOrder(b, r, r, -1.0);
     }
-    add(&p.A0, radius, radius, faithful ? -data.epsilon * data.epsilon : -data.epsilon);
+    p.A0.AddInOrder(b, radius, radius, faithful ? -data.epsilon * data.epsilon : -data.epsilon);
     if (layout->z_var[i] >= 0) {
-      add(&p.A[layout->z_var[i]], radius, radius, faithful ? global_m : big_m[i]);
+      p.A[layout->z_var[i]].AddInOrder(b, radius, radius, faithful ? global_m : big_m[i]);
     }
   }
   // |y|_inf on the feasible set: alpha <= scale_max; S in alpha conv SO(3), so |S_ij| <= alpha

@@ -353,6 +353,42 @@ ConicProblem HandProblem() {
   return p;
 }
 
+// AddInOrder looks only at the last part: in block order it builds the parts Add() builds, and
+// out of order it splits a block into parts that Normalize() merges to Add()'s matrix.
+TEST(SparseBlockMatrix, AddInOrderGivesTheMatrixOfAdd) {
+  SparseBlockMatrix a, b;
+  for (int blk = 0; blk < 4; ++blk) {
+    for (int k = 0; k < 3; ++k) {
+      a.Add(blk, k, 2, 0.5 * blk + k);
+      b.AddInOrder(blk, k, 2, 0.5 * blk + k);
+    }
+  }
+  ASSERT_EQ(a.parts.size(), b.parts.size());
+  for (size_t k = 0; k < a.parts.size(); ++k) {
+    EXPECT_EQ(a.parts[k].block, b.parts[k].block);
+    ASSERT_EQ(a.parts[k].entries.size(), b.parts[k].entries.size());
+  }
+  // Out of order: block 1 again after block 3.
+  a.Add(1, 0, 0, 7.0);
+  b.AddInOrder(1, 0, 0, 7.0);
+  a.Add(1, 0, 2, 1.0);
+  b.AddInOrder(1, 0, 2, 1.0);
+  EXPECT_EQ(a.parts.size(), 4u);
+  EXPECT_EQ(b.parts.size(), 5u);
+  a.Normalize();
+  b.Normalize();
+  ASSERT_EQ(a.parts.size(), b.parts.size());
+  for (size_t k = 0; k < a.parts.size(); ++k) {
+    EXPECT_EQ(a.parts[k].block, b.parts[k].block);
+    ASSERT_EQ(a.parts[k].entries.size(), b.parts[k].entries.size());
+    for (size_t t = 0; t < a.parts[k].entries.size(); ++t) {
+      EXPECT_EQ(a.parts[k].entries[t].row, b.parts[k].entries[t].row);
+      EXPECT_EQ(a.parts[k].entries[t].col, b.parts[k].entries[t].col);
+      EXPECT_EQ(a.parts[k].entries[t].value, b.parts[k].entries[t].value);
+    }
+  }
+}
+
 TEST(SdpaRoundTrip, HandMadeProblemIsExact) {
   const ConicProblem p = HandProblem();
   const std::string text = WriteText(p);

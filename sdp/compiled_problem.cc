@@ -104,26 +104,29 @@ void ChooseSchurPaths(CompiledBlock* block) {
 
 // Nonnegative blocks: B' diag(h) B by rows (sum of nnz_r^2 multiply-adds) when that is under a
 // quarter of the dense product's dim nc^2 (which runs at several times the speed per flop).
+// From the coefficients' entries (row = entry row, one per row and coef after Normalize), in
+// coef order, so each row lists its coefs by increasing index.
 void ChooseDiagonalSchurPath(CompiledBlock* block) {
-  const Eigen::MatrixXd& B = block->dense_coefs;
-  const Eigen::Index dim = B.rows(), nc = B.cols();
-  std::vector<int> start(static_cast<size_t>(dim) + 1, 0);
-  double sparse_cost = 0.0;
-  for (Eigen::Index r = 0; r < dim; ++r) {
-    int nnz = 0;
-    for (Eigen::Index j = 0; j < nc; ++j) nnz += B(r, j) != 0.0 ? 1 : 0;
-    start[static_cast<size_t>(r) + 1] = start[static_cast<size_t>(r)] + nnz;
-    sparse_cost += static_cast<double>(nnz) * nnz;
+  const size_t dim = static_cast<size_t>(block->cone.dim);
+  std::vector<int> start(dim + 1, 0);
+  for (const auto& coef : block->coefs) {
+    for (const auto& e : coef.upper) ++start[static_cast<size_t>(e.row) + 1];
   }
-  const double ncd = static_cast<double>(nc);
-  const double dense_cost = static_cast<double>(dim) * ncd * ncd;
+  double sparse_cost = 0.0;
+  for (size_t r = 0; r < dim; ++r) {
+    sparse_cost += static_cast<double>(start[r + 1]) * start[r + 1];
+    start[r + 1] += start[r];
+  }
+  const double nc = static_cast<double>(block->coefs.size());
   block->diag_row_start.clear();
   block->diag_row_entries.clear();
-  if (!(4.0 * sparse_cost < dense_cost)) return;
-  block->diag_row_entries.reserve(static_cast<size_t>(start.back()));
-  for (Eigen::Index r = 0; r < dim; ++r) {
-    for (Eigen::Index j = 0; j < nc; ++j) {
-      if (B(r, j) != 0.0) block->diag_row_entries.emplace_back(static_cast<int>(j), B(r, j));
+  if (!(4.0 * sparse_cost < static_cast<double>(dim) * nc * nc)) return;
+  block->diag_row_entries.resize(static_cast<size_t>(start[dim]));
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (size_t j = 0; j < block->coefs.size(); ++j) {
+    for (const auto& e : block->coefs[j].upper) {
+      block->diag_row_entries[static_cast<size_t>(fill[static_cast<size_t>(e.row)]++)] = {
+          static_cast<int>(j), e.value};
     }
   }
   block->diag_row_start = std::move(start);

@@ -598,6 +598,8 @@ void ApplyOperator(const CompiledProblem& cp, IpmState* s, const Eigen::VectorXd
 }
 
 constexpr int kPcgMaxIter = 10;
+// Misses of A(dX) = rb below this fraction of s->ld_floor are not refined (SolveNewton).
+constexpr double kRefineFloorFraction = 0.01;
 
 // ---- Extended precision (long double) Newton solve, the fallback for ill-posed problems ----
 // In double, dZ = A'(dy) + Rz carries an absolute error of eps |A| |dy|, and H amplifies it by
@@ -914,10 +916,13 @@ void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, Bl
   // per application whatever the coefficients (mcp500: misses of 2-4e-12 against a tol of
   // 1e-12 and an ld_floor of 2.3e-8, refined in 6 of 28 directions).  A miss below ld_floor
   // cannot keep the solve from its tolerances (see ld_floor), so when any block is that costly
-  // the whole direction is refined only above it.  Without such blocks the refinement is cheap
-  // and stays as it was: the ill-posed SDPLIB solves (control5, hinf) end differently when any
-  // of it is skipped.
-  const double refine_above = s->costly_operator ? std::max(tol, s->ld_floor) : tol;
+  // the whole direction is refined only above it.  Without such blocks the refinement is cheap,
+  // and it is skipped only below kRefineFloorFraction ld_floor: rand22 refined 11 of its 20
+  // directions, all with misses of 2e-13..4e-9 against an ld_floor of 2.3e-8 (10% of its
+  // solve).  The fraction leaves a margin: at ld_floor itself control5 ends 5.8e-6 from its
+  // published value (tolerance 3e-6), at 0.1 ld_floor 1.4e-6, at 0.01 where it ended before.
+  const double refine_above =
+      std::max(tol, (s->costly_operator ? 1.0 : kRefineFloorFraction) * s->ld_floor);
   ApplyForward(cp, *dX, &s->tmp_m);
   s->tmp_m -= s->rb;
   if (s->tmp_m.norm() > refine_above) {

@@ -24,6 +24,8 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kEigRoundoffFactor = 16.0;
 // PSD blocks from this order take their eigenvalues from LAPACK's dsyev.
 constexpr int kLapackCertificateDim = 100;
+// PSD blocks from this order (below kLapackCertificateDim) find lambda_min by bisection first.
+constexpr int kBisectionCertificateMinDim = 20;
 
 // The eigensolver's error on a PSD block B: kEigRoundoffFactor n eps ||B||_F.
 double PsdEigRoundoff(const Cone& cone, const Eigen::MatrixXd& B) {
@@ -45,6 +47,18 @@ void BlockCone(const Cone& cone, const Eigen::MatrixXd& B, bool is_x, double* mi
                double* dist) {
   switch (cone.kind) {
     case ConeKind::PSD: {
+      // Mid-sized blocks: lambda_min alone, by bisection; the other eigenvalues only matter
+      // (for the distance to the cone) when it is negative.  At a rank-deficient optimum the
+      // tridiagonal QR below spends most of its time resolving the cluster of eigenvalues near
+      // zero (rand22: 13-15 us per 22 x 22 block, against ~5).
+      if (B.rows() >= kBisectionCertificateMinDim && B.rows() < kLapackCertificateDim) {
+        const double lmin = internal::SmallestSymmetricEigenvalue(B);
+        if (lmin >= 0.0) {
+          *min_eig = lmin;
+          *dist = 0.0;
+          break;
+        }
+      }
       // LAPACK for large blocks (on mcp500 Eigen's unblocked tridiagonalization was 12% of the
       // solve); Eigen below, and if LAPACK fails.  The same algorithm and backward error.
       Eigen::VectorXd ev;

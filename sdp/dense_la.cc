@@ -3,10 +3,18 @@
 #include "sdp/thread_team.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <vector>
+
+#include <Eigen/Eigenvalues>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "sdp/blas.h"
 
@@ -189,6 +197,108 @@ bool SymmetricEigenvalues(const Eigen::MatrixXd& A, Eigen::VectorXd* w) {
   std::vector<double> work(static_cast<size_t>(lwork));
   dsyev_(&jobz, &uplo, &n, a.data(), &n, w->data(), work.data(), &lwork, &info);
   return info == 0;
+}
+
+double SmallestTridiagonalEigenvalue(int n, const double* d, const double* e2) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (n <= 0) return kInf;
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  // Gershgorin bracket, widened as in dstebz.
+  double lo = kInf, hi = kInf, tnorm = 0.0, e2max = 0.0;
+  bool finite = true;  // std::min and std::max would pass over a NaN
+  for (int i = 0; i < n; ++i) {
+    finite = finite && std::isfinite(d[i]) && (i + 1 == n || std::isfinite(e2[i]));
+    const double el = i > 0 ? std::sqrt(e2[i - 1]) : 0.0;
+    const double er = i + 1 < n ? std::sqrt(e2[i]) : 0.0;
+    lo = std::min(lo, d[i] - el - er);
+    hi = std::min(hi, d[i]);  // lambda_min <= every diagonal entry
+    tnorm = std::max(tnorm, std::abs(d[i]) + el + er);
+    if (i + 1 < n) e2max = std::max(e2max, e2[i]);
+  }
+  if (!finite || !std::isfinite(tnorm)) return std::numeric_limits<double>::quiet_NaN();
+  if (n == 1) return d[0];
+  const double pivmin = std::numeric_limits<double>::min() * std::max(1.0, e2max);
+  const double fudge = 2.0 * kEps * tnorm + 2.0 * pivmin;
+  lo -= fudge;
+  hi += fudge;
+  const double abstol = kEps * tnorm + pivmin;
+  constexpr int kShifts = 8;
+  for (int sweep = 0; sweep < 64; ++sweep) {
+    const double tol = 4.0 * kEps * std::max(std::abs(lo), std::abs(hi)) + abstol;
+    if (hi - lo <= tol) break;
+    double x[kShifts], q[kShifts];
+    int count[kShifts];
+    const double h = (hi - lo) / (kShifts + 1);
+    for (int j = 0; j < kShifts; ++j) {
+      x[j] = lo + (j + 1) * h;
+      q[j] = d[0] - x[j];
+      if (std::abs(q[j]) < pivmin) q[j] = -pivmin;
+      count[j] = q[j] <= 0.0 ? 1 : 0;
+    }
+#if defined(__SSE2__)
+    {
+      // The scalar loop below, two shifts per register: the same operations on each lane.
+      static_assert(kShifts % 2 == 0, "two shifts per SSE2 register");
+      constexpr int kRegs = kShifts / 2;
+      const __m128d neg_piv = _mm_set1_pd(-pivmin), piv = _mm_set1_pd(pivmin);
+      const __m128d sign = _mm_set1_pd(-0.0), zero = _mm_setzero_pd();
+      __m128d xr[kRegs], qr[kRegs];
+      __m128i cr[kRegs];
+      for (int r = 0; r < kRegs; ++r) {
+        xr[r] = _mm_loadu_pd(x + 2 * r);
+        qr[r] = _mm_loadu_pd(q + 2 * r);
+        cr[r] = _mm_setzero_si128();
+      }
+      for (int i = 1; i < n; ++i) {
+        const __m128d di = _mm_set1_pd(d[i]), ei = _mm_set1_pd(e2[i - 1]);
+        for (int r = 0; r < kRegs; ++r) {
+          const __m128d v = _mm_sub_pd(_mm_sub_pd(di, xr[r]), _mm_div_pd(ei, qr[r]));
+          const __m128d small = _mm_cmplt_pd(_mm_andnot_pd(sign, v), piv);
+          qr[r] = _mm_or_pd(_mm_and_pd(small, neg_piv), _mm_andnot_pd(small, v));
+          // A true comparison is all ones, i.e. -1 as a 64-bit integer.
+          cr[r] = _mm_sub_epi64(cr[r], _mm_castpd_si128(_mm_cmple_pd(qr[r], zero)));
+        }
+      }
+      alignas(16) long long c[kShifts];
+      for (int r = 0; r < kRegs; ++r) _mm_store_si128(reinterpret_cast<__m128i*>(c + 2 * r), cr[r]);
+      for (int j = 0; j < kShifts; ++j) count[j] += static_cast<int>(c[j]);
+    }
+#else
+    for (int i = 1; i < n; ++i) {
+      for (int j = 0; j < kShifts; ++j) {
+        const double v = d[i] - x[j] - e2[i - 1] / q[j];
+        q[j] = std::abs(v) < pivmin ? -pivmin : v;
+        if (q[j] <= 0.0) ++count[j];
+      }
+    }
+#endif
+    // The counts increase with the shift: lambda_min lies between the last shift with no
+    // eigenvalue below it and the first with one.
+    double new_lo = lo, new_hi = hi;
+    for (int j = kShifts - 1; j >= 0; --j) {
+      if (count[j] >= 1) {
+        new_hi = x[j];
+      } else {
+        new_lo = x[j];
+        break;
+      }
+    }
+    if (!(new_lo > lo || new_hi < hi)) break;  // the shifts no longer separate (round-off)
+    lo = new_lo;
+    hi = new_hi;
+  }
+  return 0.5 * (lo + hi);
+}
+
+double SmallestSymmetricEigenvalue(const Eigen::MatrixXd& A) {
+  const Eigen::Index n = A.rows();
+  if (n == 0) return std::numeric_limits<double>::infinity();
+  if (!A.allFinite()) return std::numeric_limits<double>::quiet_NaN();
+  if (n == 1) return A(0, 0);
+  const Eigen::Tridiagonalization<Eigen::MatrixXd> tri(A);
+  const Eigen::VectorXd d = tri.diagonal();
+  const Eigen::VectorXd e2 = tri.subDiagonal().cwiseAbs2();
+  return SmallestTridiagonalEigenvalue(static_cast<int>(n), d.data(), e2.data());
 }
 
 void EigWorkspace::Allocate(int order) {

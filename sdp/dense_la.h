@@ -82,6 +82,22 @@ bool InvertLowerTriangular(const Eigen::MatrixXd& L, Eigen::MatrixXd* Linv);
 /// False if LAPACK reports a failure.
 bool SymmetricEigenvalues(const Eigen::MatrixXd& A, Eigen::VectorXd* w);
 
+/// Smallest eigenvalue of the symmetric tridiagonal matrix with diagonal d and squared
+/// subdiagonal e2 (e2[i] = e_i^2, n - 1 entries), by bisection on Sturm counts (the guarded
+/// LDL' pivot recurrence of LAPACK's dstebz) to the tolerance 4 eps |lambda| + eps ||T||.
+/// Eight shifts per sweep, whose recurrences are independent: a sweep costs about what one
+/// shift costs (the recurrence is a chain of divisions), and shrinks the bracket 9x.  Unlike
+/// a Newton or Laguerre iteration it does not slow down when lambda_min sits in a cluster of
+/// eigenvalues, as at the rank-deficient optimum of an SDP (rand22's X: 17 eigenvalues within
+/// 1e-8 of zero, 49 Laguerre sweeps).  NaN when the entries are not finite.
+double SmallestTridiagonalEigenvalue(int n, const double* d, const double* e2);
+
+/// Smallest eigenvalue of the symmetric A (lower triangle read): Householder
+/// tridiagonalization (Eigen) and SmallestTridiagonalEigenvalue.  The backward error of the
+/// eigenvalues of SymmetricEigenvalues, at a fraction of its cost when only lambda_min is
+/// needed (a 22 x 22 certificate block: ~5 against ~14 us).  NaN when A is not finite.
+double SmallestSymmetricEigenvalue(const Eigen::MatrixXd& A);
+
 /// Workspace of SmallestEigenvalueCongruence, sized once for order n.
 struct EigWorkspace {
   int n = 0;

@@ -50,7 +50,7 @@ void BlockCone(const Cone& cone, const Eigen::MatrixXd& B, bool is_x, double* mi
       // Mid-sized blocks: lambda_min alone, by bisection; the other eigenvalues only matter
       // (for the distance to the cone) when it is negative.  At a rank-deficient optimum the
       // tridiagonal QR below spends most of its time resolving the cluster of eigenvalues near
-      // zero (rand22: 13-15 us per 22 x 22 block, against ~5).
+      // zero (rand22: 13-15 us per 22 x 22 block, against ~7).
       if (B.rows() >= kBisectionCertificateMinDim && B.rows() < kLapackCertificateDim) {
         const double lmin = internal::SmallestSymmetricEigenvalue(B);
         if (lmin >= 0.0) {

@@ -95,7 +95,7 @@ double SmallestTridiagonalEigenvalue(int n, const double* d, const double* e2);
 /// Smallest eigenvalue of the symmetric A (lower triangle read): Householder
 /// tridiagonalization (Eigen) and SmallestTridiagonalEigenvalue.  The backward error of the
 /// eigenvalues of SymmetricEigenvalues, at a fraction of its cost when only lambda_min is
-/// needed (a 22 x 22 certificate block: ~5 against ~14 us).  NaN when A is not finite.
+/// needed (a 22 x 22 certificate block: ~7 against 13-15 us).  NaN when A is not finite.
 double SmallestSymmetricEigenvalue(const Eigen::MatrixXd& A);
 
 /// Workspace of SmallestEigenvalueCongruence, sized once for order n.

@@ -33,7 +33,9 @@ Eigen::VectorXd TestSpectrum(std::mt19937_64& rng, int n, int kind) {
   for (int i = 0; i < n; ++i) {
     switch (kind) {
       case 0: lambda[i] = g(rng); break;
-      case 1: lambda[i] = i < 3 * n / 4 ? 1e-9 * (1.0 + std::abs(g(rng))) : 1.0 + std::abs(g(rng)); break;
+      case 1:
+        lambda[i] = i < 3 * n / 4 ? 1e-9 * (1.0 + std::abs(g(rng))) : 1.0 + std::abs(g(rng));
+        break;
       case 2: lambda[i] = i < n / 2 ? -1e-12 * std::abs(g(rng)) : 2.0 + g(rng) * g(rng); break;
       default: lambda[i] = i + 1 < n ? 5.0 : -3.0; break;
     }
@@ -67,7 +69,8 @@ TEST(SmallestTridiagonalEigenvalue, IsTheSmallestOfAClusterAndNeverAboveIt) {
     const int n = 2 + trial % 40;
     Eigen::VectorXd lambda(n);
     for (int i = 0; i < n; ++i) {
-      lambda[i] = i < n - 2 ? std::pow(10.0, -4 - trial % 8) * (1.0 + g(rng)) : 1.0 + std::abs(g(rng));
+      const double cluster = std::pow(10.0, -4 - trial % 8);
+      lambda[i] = i < n - 2 ? cluster * (1.0 + g(rng)) : 1.0 + std::abs(g(rng));
     }
     const Eigen::MatrixXd Q = RandomOrthogonal(rng, n);
     const Eigen::MatrixXd S = Q * lambda.asDiagonal() * Q.transpose();

@@ -154,25 +154,11 @@ void SmallEigWorkspace::Allocate(int order) {
 
 double SmallestEigenvalueTridiagonal(int n, const double* d, double* e) {
   if (n == 0) return kInfStep;
-  double tnorm = 0.0, lo = kInfStep, hi = kInfStep, emax2 = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const double el = i > 0 ? std::abs(e[i - 1]) : 0.0;
-    const double er = i + 1 < n ? std::abs(e[i]) : 0.0;
-    lo = std::min(lo, d[i] - el - er);           // Gershgorin
-    hi = std::min(hi, d[i]);                     // lambda_min <= every diagonal entry
-    tnorm = std::max(tnorm, std::abs(d[i]) + el + er);
-  }
-  for (int i = 0; i + 1 < n; ++i) {
-    e[i] *= e[i];
-    emax2 = std::max(emax2, e[i]);
-  }
-  if (!std::isfinite(tnorm)) return std::numeric_limits<double>::quiet_NaN();
+  SturmBracket bracket;
+  if (!SturmBracketSquaring(n, d, e, &bracket)) return std::numeric_limits<double>::quiet_NaN();
   constexpr double kEps = std::numeric_limits<double>::epsilon();
-  const double pivmin = std::numeric_limits<double>::min() * std::max(1.0, emax2);
-  const double fudge = 2.0 * kEps * tnorm + 2.0 * pivmin;
-  lo -= fudge;
-  hi += fudge;
-  const double abstol = kEps * tnorm + pivmin;
+  const double pivmin = bracket.pivmin, abstol = bracket.abstol;
+  double lo = bracket.lo, hi = bracket.hi;
   // Safeguarded Laguerre iteration on p(x) = det(T - x I) from below the spectrum: for a
   // polynomial with only real roots, Laguerre started left of the smallest root increases
   // monotonically to it, cubically near it (Newton, used before, converges only linearly,

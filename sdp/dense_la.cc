@@ -199,29 +199,42 @@ bool SymmetricEigenvalues(const Eigen::MatrixXd& A, Eigen::VectorXd* w) {
   return info == 0;
 }
 
-double SmallestTridiagonalEigenvalue(int n, const double* d, const double* e2) {
+bool SturmBracketSquaring(int n, const double* d, double* e, SturmBracket* bracket) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  if (n <= 0) return kInf;
   constexpr double kEps = std::numeric_limits<double>::epsilon();
-  // Gershgorin bracket, widened as in dstebz.
-  double lo = kInf, hi = kInf, tnorm = 0.0, e2max = 0.0;
+  double tnorm = 0.0, lo = kInf, hi = kInf, emax2 = 0.0;
   bool finite = true;  // std::min and std::max would pass over a NaN
   for (int i = 0; i < n; ++i) {
-    finite = finite && std::isfinite(d[i]) && (i + 1 == n || std::isfinite(e2[i]));
-    const double el = i > 0 ? std::sqrt(e2[i - 1]) : 0.0;
-    const double er = i + 1 < n ? std::sqrt(e2[i]) : 0.0;
-    lo = std::min(lo, d[i] - el - er);
-    hi = std::min(hi, d[i]);  // lambda_min <= every diagonal entry
+    finite = finite && std::isfinite(d[i]) && (i + 1 == n || std::isfinite(e[i]));
+    const double el = i > 0 ? std::abs(e[i - 1]) : 0.0;
+    const double er = i + 1 < n ? std::abs(e[i]) : 0.0;
+    lo = std::min(lo, d[i] - el - er);  // Gershgorin
+    hi = std::min(hi, d[i]);            // lambda_min <= every diagonal entry
     tnorm = std::max(tnorm, std::abs(d[i]) + el + er);
-    if (i + 1 < n) e2max = std::max(e2max, e2[i]);
   }
-  if (!finite || !std::isfinite(tnorm)) return std::numeric_limits<double>::quiet_NaN();
-  if (n == 1) return d[0];
-  const double pivmin = std::numeric_limits<double>::min() * std::max(1.0, e2max);
+  for (int i = 0; i + 1 < n; ++i) {
+    e[i] *= e[i];
+    emax2 = std::max(emax2, e[i]);
+  }
+  if (!finite || !std::isfinite(tnorm)) return false;
+  const double pivmin = std::numeric_limits<double>::min() * std::max(1.0, emax2);
   const double fudge = 2.0 * kEps * tnorm + 2.0 * pivmin;
-  lo -= fudge;
-  hi += fudge;
-  const double abstol = kEps * tnorm + pivmin;
+  bracket->lo = lo - fudge;
+  bracket->hi = hi + fudge;
+  bracket->pivmin = pivmin;
+  bracket->abstol = kEps * tnorm + pivmin;
+  return true;
+}
+
+double SmallestTridiagonalEigenvalue(int n, const double* d, double* e) {
+  if (n <= 0) return std::numeric_limits<double>::infinity();
+  SturmBracket bracket;
+  if (!SturmBracketSquaring(n, d, e, &bracket)) return std::numeric_limits<double>::quiet_NaN();
+  if (n == 1) return d[0];
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  const double* e2 = e;
+  const double pivmin = bracket.pivmin, abstol = bracket.abstol;
+  double lo = bracket.lo, hi = bracket.hi;
   constexpr int kShifts = 8;
   for (int sweep = 0; sweep < 64; ++sweep) {
     const double tol = 4.0 * kEps * std::max(std::abs(lo), std::abs(hi)) + abstol;
@@ -297,8 +310,8 @@ double SmallestSymmetricEigenvalue(const Eigen::MatrixXd& A) {
   if (n == 1) return A(0, 0);
   const Eigen::Tridiagonalization<Eigen::MatrixXd> tri(A);
   const Eigen::VectorXd d = tri.diagonal();
-  const Eigen::VectorXd e2 = tri.subDiagonal().cwiseAbs2();
-  return SmallestTridiagonalEigenvalue(static_cast<int>(n), d.data(), e2.data());
+  Eigen::VectorXd e = tri.subDiagonal();
+  return SmallestTridiagonalEigenvalue(static_cast<int>(n), d.data(), e.data());
 }
 
 void EigWorkspace::Allocate(int order) {

@@ -82,15 +82,25 @@ bool InvertLowerTriangular(const Eigen::MatrixXd& L, Eigen::MatrixXd* Linv);
 /// False if LAPACK reports a failure.
 bool SymmetricEigenvalues(const Eigen::MatrixXd& A, Eigen::VectorXd* w);
 
-/// Smallest eigenvalue of the symmetric tridiagonal matrix with diagonal d and squared
-/// subdiagonal e2 (e2[i] = e_i^2, n - 1 entries), by bisection on Sturm counts (the guarded
+/// The starting bracket lo < lambda_min <= hi of a symmetric tridiagonal matrix (diagonal d,
+/// subdiagonal e, n - 1 entries) for Sturm-count iterations, as LAPACK's dstebz sets it up:
+/// Gershgorin below, the smallest diagonal entry above, both widened by the round-off of the
+/// counts; with dstebz's pivot floor and absolute tolerance eps ||T|| + pivmin.  Overwrites e
+/// with its squares, which the counts use.  False when an entry is not finite.
+struct SturmBracket {
+  double lo = 0.0, hi = 0.0, pivmin = 0.0, abstol = 0.0;
+};
+bool SturmBracketSquaring(int n, const double* d, double* e, SturmBracket* bracket);
+
+/// Smallest eigenvalue of the symmetric tridiagonal matrix with diagonal d and subdiagonal e
+/// (n - 1 entries, overwritten by their squares), by bisection on Sturm counts (the guarded
 /// LDL' pivot recurrence of LAPACK's dstebz) to the tolerance 4 eps |lambda| + eps ||T||.
 /// Eight shifts per sweep, whose recurrences are independent: a sweep costs about what one
 /// shift costs (the recurrence is a chain of divisions), and shrinks the bracket 9x.  Unlike
 /// a Newton or Laguerre iteration it does not slow down when lambda_min sits in a cluster of
 /// eigenvalues, as at the rank-deficient optimum of an SDP (rand22's X: 17 eigenvalues within
 /// 1e-8 of zero, 49 Laguerre sweeps).  NaN when the entries are not finite.
-double SmallestTridiagonalEigenvalue(int n, const double* d, const double* e2);
+double SmallestTridiagonalEigenvalue(int n, const double* d, double* e);
 
 /// Smallest eigenvalue of the symmetric A (lower triangle read): Householder
 /// tridiagonalization (Eigen) and SmallestTridiagonalEigenvalue.  The backward error of the

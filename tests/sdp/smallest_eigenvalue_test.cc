@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "sdp/cones.h"
 #include "sdp/dense_la.h"
 #include "tests/sdp/test_util.h"
 
@@ -76,14 +77,14 @@ TEST(SmallestTridiagonalEigenvalue, IsTheSmallestOfAClusterAndNeverAboveIt) {
     const Eigen::MatrixXd S = Q * lambda.asDiagonal() * Q.transpose();
     const Eigen::Tridiagonalization<Eigen::MatrixXd> tri(S);
     const Eigen::VectorXd d = tri.diagonal();
-    const Eigen::VectorXd e2 = tri.subDiagonal().cwiseAbs2();
+    Eigen::VectorXd e = tri.subDiagonal();  // overwritten by its squares
     Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, n);
     T.diagonal() = d;
     for (int i = 0; i + 1 < n; ++i) T(i, i + 1) = T(i + 1, i) = tri.subDiagonal()[i];
     const Eigen::VectorXd ev =
         Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(T, Eigen::EigenvaluesOnly).eigenvalues();
     const double tnorm = ev.cwiseAbs().maxCoeff();
-    const double got = SmallestTridiagonalEigenvalue(n, d.data(), e2.data());
+    const double got = SmallestTridiagonalEigenvalue(n, d.data(), e.data());
     const double tol = 8.0 * kEps * tnorm;
     EXPECT_NEAR(got, ev[0], tol) << "trial " << trial << " n " << n;
     EXPECT_LE(got, ev[0] + tol) << "trial " << trial;
@@ -93,21 +94,25 @@ TEST(SmallestTridiagonalEigenvalue, IsTheSmallestOfAClusterAndNeverAboveIt) {
 TEST(SmallestTridiagonalEigenvalue, SplitAndTrivialCases) {
   // A zero off-diagonal splits T: the smallest eigenvalue may sit in either part.
   const double d[] = {3.0, 1.0, -2.0, 4.0};
-  const double e2_split[] = {0.25, 0.0, 1.0};
+  double e_split[] = {0.5, 0.0, 1.0};
   Eigen::MatrixXd T = Eigen::MatrixXd::Zero(4, 4);
   T.diagonal() << 3.0, 1.0, -2.0, 4.0;
   T(0, 1) = T(1, 0) = 0.5;
   T(2, 3) = T(3, 2) = 1.0;
   const double ref =
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(T, Eigen::EigenvaluesOnly).eigenvalues()[0];
-  EXPECT_NEAR(SmallestTridiagonalEigenvalue(4, d, e2_split), ref, 16.0 * kEps * 5.0);
+  EXPECT_NEAR(SmallestTridiagonalEigenvalue(4, d, e_split), ref, 16.0 * kEps * 5.0);
   const double one[] = {-7.5};
   EXPECT_EQ(SmallestTridiagonalEigenvalue(1, one, nullptr), -7.5);
   EXPECT_EQ(SmallestTridiagonalEigenvalue(0, nullptr, nullptr),
             std::numeric_limits<double>::infinity());
   const double bad[] = {1.0, std::numeric_limits<double>::quiet_NaN()};
-  const double e2[] = {1.0};
-  EXPECT_TRUE(std::isnan(SmallestTridiagonalEigenvalue(2, bad, e2)));
+  double e_bad[] = {1.0};
+  EXPECT_TRUE(std::isnan(SmallestTridiagonalEigenvalue(2, bad, e_bad)));
+  // The step lengths' Laguerre iteration shares the bracket set-up and its finiteness test (a
+  // NaN used to slip past std::min / std::max there and give a finite "eigenvalue").
+  double e_bad2[] = {1.0};
+  EXPECT_TRUE(std::isnan(SmallestEigenvalueTridiagonal(2, bad, e_bad2)));
   Eigen::MatrixXd A = Eigen::MatrixXd::Identity(25, 25);
   A(3, 4) = A(4, 3) = std::numeric_limits<double>::infinity();
   EXPECT_TRUE(std::isnan(SmallestSymmetricEigenvalue(A)));

@@ -7,6 +7,7 @@ add_library(certigeo_sdp
   certificate.cc
   builders.cc
   cones.cc
+  eigen_pair.cc
   lanczos.cc
   dense_la.cc
   schur.cc

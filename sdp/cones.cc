@@ -5,6 +5,8 @@
 #include <limits>
 #include <utility>
 
+#include "sdp/eigen_pair.h"
+
 namespace certigeo::sdp::internal {
 
 double MaxStepNonnegative(const Eigen::Ref<const Eigen::VectorXd>& x,
@@ -110,40 +112,70 @@ void CongruenceBounds(const Eigen::MatrixXd& S, double* lower, double* upper) {
   *upper = ub;
 }
 
-double SmallestEigenvalueFormed(Eigen::MatrixXd* S, SmallEigWorkspace* ws) {
-  // Eigen's tridiagonal QR deflates when |e_i| <= eps sqrt(|d_i| + |d_i+1|), which is not scale
-  // invariant: for ||S|| >> 1 it keeps iterating far below round-off (most of the solve time on
-  // small problems), for ||S|| << 1 it stops early.  Scaling S by a power of two (exact) to
-  // norm ~1 makes the test the usual eps ||S||; the eigenvalue is scaled back exactly.
-  int expo = 0;
+namespace {
+
+// Eigen's tridiagonal QR deflates when |e_i| <= eps sqrt(|d_i| + |d_i+1|), which is not scale
+// invariant: for ||S|| >> 1 it keeps iterating far below round-off (most of the solve time on
+// small problems), for ||S|| << 1 it stops early.  Scaling S by a power of two (exact) to
+// norm ~1 makes the test the usual eps ||S||; the eigenvalue is scaled back exactly.  The
+// Laguerre path's tolerances are relative anyway; it is scaled the same way.  Returns the
+// exponent.
+int ScaleToUnitMax(Eigen::MatrixXd* S) {
   double amax = 0.0;
   const Eigen::Index n = S->rows();
   for (Eigen::Index j = 0; j < n; ++j) {
     for (Eigen::Index i = j; i < n; ++i) amax = std::max(amax, std::abs((*S)(i, j)));
   }
-  if (amax > 0.0 && std::isfinite(amax)) {
-    expo = std::ilogb(amax);
-    if (expo != 0) *S *= std::ldexp(1.0, -expo);
-  }
-  if (ws->use_tri) {
-    ws->tri.compute(*S);
-    ws->d = ws->tri.diagonal();
-    ws->e.head(n - 1) = ws->tri.subDiagonal();
-    const double lmin =
-        SmallestEigenvalueTridiagonal(static_cast<int>(n), ws->d.data(), ws->e.data());
-    return std::ldexp(lmin, expo);
-  }
-  ws->eig.compute(*S, Eigen::EigenvaluesOnly);
+  if (!(amax > 0.0) || !std::isfinite(amax)) return 0;
+  const int expo = std::ilogb(amax);
+  if (expo != 0) *S *= std::ldexp(1.0, -expo);
+  return expo;
+}
+
+double SmallestEigenvalueQr(const Eigen::MatrixXd& S, SmallEigWorkspace* ws) {
+  ws->eig.compute(S, Eigen::EigenvaluesOnly);
   if (ws->eig.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
-  return std::ldexp(ws->eig.eigenvalues()[0], expo);
+  return ws->eig.eigenvalues()[0];
+}
+
+}  // namespace
+
+double SmallestEigenvalueFormed(Eigen::MatrixXd* S, SmallEigWorkspace* ws) {
+  const int expo = ScaleToUnitMax(S);
+  if (!ws->use_tri) return std::ldexp(SmallestEigenvalueQr(*S, ws), expo);
+  // The pair reduction with S in both lanes: the same bits as S next to any other matrix.
+  const int n = static_cast<int>(S->rows());
+  TridiagonalizePair(n, S->data(), S->data(), ws->d.data(), ws->e.data(), ws->d1.data(),
+                     ws->e1.data(), ws->pair_work.data());
+  return std::ldexp(SmallestEigenvalueTridiagonal(n, ws->d.data(), ws->e.data()), expo);
+}
+
+void SmallestEigenvaluesFormed(Eigen::MatrixXd* S0, Eigen::MatrixXd* S1, SmallEigWorkspace* ws,
+                               double* l0, double* l1) {
+  if (!ws->use_tri) {
+    *l0 = SmallestEigenvalueFormed(S0, ws);
+    *l1 = SmallestEigenvalueFormed(S1, ws);
+    return;
+  }
+  const int expo0 = ScaleToUnitMax(S0), expo1 = ScaleToUnitMax(S1);
+  const int n = static_cast<int>(S0->rows());
+  TridiagonalizePair(n, S0->data(), S1->data(), ws->d.data(), ws->e.data(), ws->d1.data(),
+                     ws->e1.data(), ws->pair_work.data());
+  double m0 = 0.0, m1 = 0.0;
+  SmallestEigenvalueTridiagonalPair(n, ws->d.data(), ws->e.data(), ws->d1.data(), ws->e1.data(),
+                                    &m0, &m1);
+  *l0 = std::ldexp(m0, expo0);
+  *l1 = std::ldexp(m1, expo1);
 }
 
 void SmallEigWorkspace::Allocate(int order) {
   use_tri = order >= kTridiagLaguerreMinDim;
   if (use_tri) {
-    tri = Eigen::Tridiagonalization<Eigen::MatrixXd>(order);
     d = Eigen::VectorXd::Zero(order);
     e = Eigen::VectorXd::Zero(std::max(1, order));
+    d1 = Eigen::VectorXd::Zero(order);
+    e1 = Eigen::VectorXd::Zero(std::max(1, order));
+    pair_work = Eigen::VectorXd::Zero(2 * order * order + 2 * order);
   } else if (order > 0) {
     // Sizes the solver's workspace by one (cheap) solve.  Not `eig = SelfAdjointEigenSolver(
     // order)`: that constructor leaves the status member uninitialized and the assignment
@@ -152,73 +184,7 @@ void SmallEigWorkspace::Allocate(int order) {
   }
 }
 
-double SmallestEigenvalueTridiagonal(int n, const double* d, double* e) {
-  if (n == 0) return kInfStep;
-  SturmBracket bracket;
-  if (!SturmBracketSquaring(n, d, e, &bracket)) return std::numeric_limits<double>::quiet_NaN();
-  constexpr double kEps = std::numeric_limits<double>::epsilon();
-  const double pivmin = bracket.pivmin, abstol = bracket.abstol;
-  double lo = bracket.lo, hi = bracket.hi;
-  // Safeguarded Laguerre iteration on p(x) = det(T - x I) from below the spectrum: for a
-  // polynomial with only real roots, Laguerre started left of the smallest root increases
-  // monotonically to it, cubically near it (Newton, used before, converges only linearly,
-  // rate 1 - 1/n, while x is far from the spectrum: ~2x the work at n = 20-40).  The signs of
-  // the LDL' pivots (Sturm count, guarded as in LAPACK's dstebz) keep a bracket [lo, hi]; a
-  // step leaving it is replaced by bisection.  The pivot recurrence q_i = d_i - x - e_i^2 /
-  // q_{i-1} also gives q_i' and q_i'', hence g = (log|p|)' and h = (log|p|)''.
-  double x = lo;
-  bool probed = false;
-  const double nd = static_cast<double>(n);
-  for (int iter = 0; iter < 200; ++iter) {
-    const double tol = 4.0 * kEps * std::max(std::abs(lo), std::abs(hi)) + abstol;
-    if (hi - lo <= tol) return 0.5 * (lo + hi);
-    int count = 0;
-    double q = d[0] - x, dq = -1.0, ddq = 0.0;
-    if (std::abs(q) < pivmin) q = -pivmin;
-    if (q <= 0.0) ++count;
-    double inv = 1.0 / q;
-    double g = dq * inv;
-    double h = -g * g;
-    for (int i = 1; i < n; ++i) {
-      const double r = e[i - 1] * inv;        // e^2 / q
-      const double r2 = r * inv;              // e^2 / q^2
-      ddq = r2 * (ddq - 2.0 * dq * dq * inv);
-      dq = -1.0 + r2 * dq;
-      q = d[i] - r - x;
-      if (std::abs(q) < pivmin) q = -pivmin;
-      if (q <= 0.0) ++count;
-      inv = 1.0 / q;
-      const double t = dq * inv;
-      g += t;
-      h += ddq * inv - t * t;
-    }
-    if (count >= 1) {
-      hi = std::min(hi, x);
-    } else {
-      lo = std::max(lo, x);
-    }
-    double next = 0.5 * (lo + hi);
-    if (count == 0 && g < 0.0) {
-      // Laguerre: x += n / (|g| + sqrt((n-1)(n H - g^2))) with H = g^2 - p''/p = -h.
-      const double disc = std::max(0.0, (nd - 1.0) * (-nd * h - g * g));
-      const double step = nd / (std::sqrt(disc) - g);
-      if (step <= tol) return x + step;
-      if (x + step < hi) {
-        next = x + step;
-      } else if (!probed) {
-        // Laguerre from below never passes the smallest root, yet this step reaches hi (an
-        // upper bound on it): the root sits at hi within rounding.  Bisection would crawl to it
-        // from lo, one halving per sweep (up to 30 sweeps on rand22); a probe just below hi
-        // closes the bracket in one.  Once: if the root is lower after all, bisect as before.
-        next = hi - 0.5 * tol;
-        probed = true;
-      }
-    }
-    if (next <= lo || next >= hi) return 0.5 * (lo + hi);
-    x = next;
-  }
-  return 0.5 * (lo + hi);
-}
+// SmallestEigenvalueTridiagonal: sdp/eigen_pair.cc, next to its two-lane version.
 
 double MaxStepPsd(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D, Eigen::MatrixXd* work,
                   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>* eig, EigWorkspace* ws) {

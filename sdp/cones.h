@@ -31,15 +31,15 @@ double MaxStepPsd(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D, Eigen::Mat
 double MaxStepPsd(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D, Eigen::MatrixXd* work,
                   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>* eig, EigWorkspace* ws);
 
-/// Order from which small blocks find lambda_min from Eigen's tridiagonalization and a Sturm /
-/// Laguerre iteration instead of Eigen's tridiagonal QR (19 of the 22 us of a 22 x 22 eigensolve).
+/// Order from which small blocks find lambda_min from a Householder tridiagonalization and a
+/// Sturm / Laguerre iteration instead of Eigen's tridiagonal QR (19 of the 22 us of a 22 x 22
+/// eigensolve), both run for the X and the Z side at once (sdp/eigen_pair.h).
 constexpr int kTridiagLaguerreMinDim = 20;
 
 /// Scratch of the small-block step lengths, sized once for order n.
 struct SmallEigWorkspace {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;     // n < kTridiagLaguerreMinDim
-  Eigen::Tridiagonalization<Eigen::MatrixXd> tri;         // n >= kTridiagLaguerreMinDim
-  Eigen::VectorXd d, e;
+  Eigen::VectorXd d, e, d1, e1, pair_work;                // n >= kTridiagLaguerreMinDim
   bool use_tri = false;
   void Allocate(int order);
 };
@@ -58,6 +58,11 @@ void FormCongruenceSmall(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D,
                          Eigen::MatrixXd* work);
 void CongruenceBounds(const Eigen::MatrixXd& S, double* lower, double* upper);
 double SmallestEigenvalueFormed(Eigen::MatrixXd* S, SmallEigWorkspace* ws);
+/// SmallestEigenvalueFormed of two formed matrices of the workspace's order at once: *l0 and
+/// *l1 are bit for bit what it returns for *S0 and *S1 (orders 20-39 share the work; see
+/// sdp/eigen_pair.h).
+void SmallestEigenvaluesFormed(Eigen::MatrixXd* S0, Eigen::MatrixXd* S1, SmallEigWorkspace* ws,
+                               double* l0, double* l1);
 
 /// det(x) = x0^2 - |x1|^2 for the second-order cone.
 double SocDet(const Eigen::Ref<const Eigen::VectorXd>& x);

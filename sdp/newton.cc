@@ -1102,10 +1102,16 @@ void MaxSteps(const CompiledProblem& cp, IpmState* s, const BlockMatrix& dX, con
         continue;
       }
       auto& sc = s->scaling[k];
-      if (!(sc.step_lo_x > cut_x * kMargin)) {
+      const bool need_x = !(sc.step_lo_x > cut_x * kMargin);
+      const bool need_z = !(sc.step_lo_z > cut_z * kMargin);
+      if (need_x && need_z) {  // both sides in one pass: same results, about half the time
+        double lx = 0.0, lz = 0.0;
+        SmallestEigenvaluesFormed(&sc.work1, &sc.work2, &sc.small_eig, &lx, &lz);
+        ax = std::min(ax, StepFromEigenvalue(lx));
+        az = std::min(az, StepFromEigenvalue(lz));
+      } else if (need_x) {
         ax = std::min(ax, StepFromEigenvalue(SmallestEigenvalueFormed(&sc.work1, &sc.small_eig)));
-      }
-      if (!(sc.step_lo_z > cut_z * kMargin)) {
+      } else if (need_z) {
         az = std::min(az, StepFromEigenvalue(SmallestEigenvalueFormed(&sc.work2, &sc.small_eig)));
       }
     }

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include <Eigen/Core>
-#include <Eigen/SparseCore>
 
 #include "sdp/svec.h"
 
@@ -18,8 +17,7 @@ bool FindIndependentConstraints(const ConicProblem& problem, std::vector<int>* k
   if (GramIsDense(problem)) {
     G = DenseGram(problem);
   } else {
-    const Eigen::SparseMatrix<double> S = SvecConstraintRows(problem);
-    G = Eigen::MatrixXd(S * S.transpose());
+    G = SparseGram(problem);
   }
   // Pivoted Cholesky, G(piv, piv) = L L': stop when the largest remaining pivot is negligible.
   std::vector<int> piv(m);

@@ -91,4 +91,32 @@ Eigen::MatrixXd DenseGram(const ConicProblem& p) {
   return G;
 }
 
+Eigen::MatrixXd SparseGram(const ConicProblem& p) {
+  const int m = p.num_vars();
+  const long dim = SvecDimension(p.cones);
+  // The entries bucketed by svec position (a counting sort), then every pair within a bucket:
+  // the products of S S', without building S or a sparse product (rand22: 43 constraints of
+  // three entries, ~10 us for SvecConstraintRows and Eigen's sparse product).
+  std::vector<long> start(static_cast<size_t>(dim) + 1, 0);
+  ForEachSvecEntry(p, [&start](int, long idx, double) { ++start[static_cast<size_t>(idx) + 1]; });
+  for (long k = 0; k < dim; ++k) start[static_cast<size_t>(k) + 1] += start[static_cast<size_t>(k)];
+  std::vector<long> next(start.begin(), start.end() - 1);
+  std::vector<std::pair<int, double>> bucketed(static_cast<size_t>(start.back()));
+  ForEachSvecEntry(p, [&](int i, long idx, double v) {
+    bucketed[static_cast<size_t>(next[static_cast<size_t>(idx)]++)] = {i, v};
+  });
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(m, m);
+  for (long k = 0; k < dim; ++k) {
+    const long b = start[static_cast<size_t>(k)], e = start[static_cast<size_t>(k) + 1];
+    for (long s = b; s < e; ++s) {
+      const auto [i, vi] = bucketed[static_cast<size_t>(s)];
+      for (long t = b; t < e; ++t) {
+        const auto [j, vj] = bucketed[static_cast<size_t>(t)];
+        G(i, j) += vi * vj;
+      }
+    }
+  }
+  return G;
+}
+
 }  // namespace certigeo::sdp::internal

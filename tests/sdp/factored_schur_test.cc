@@ -155,5 +155,23 @@ TEST(FactoredSchur, DenseGramEqualsTheSparseProduct) {
   }
 }
 
+// SparseGram (presolve and the certificate's repair on sparse constraints) sums the same
+// products position by position; here with several blocks, duplicate entries of one position
+// and variables that share positions.
+TEST(FactoredSchur, SparseGramEqualsTheSparseProduct) {
+  auto rng = TestRng();
+  for (const double density : {0.01, 0.05, 0.5}) {
+    ConicProblem p = RandomProblem(rng, 25, 60, density, 4);
+    p.A[5].Add(0, 3, 7, 0.5);  // a second entry at a stored position
+    p.A[5].Add(0, 3, 7, -2.0);
+    const Eigen::SparseMatrix<double> S = SvecConstraintRows(p);
+    const Eigen::MatrixXd ref = Eigen::MatrixXd(S * S.transpose());
+    const Eigen::MatrixXd got = SparseGram(p);
+    ASSERT_EQ(got.rows(), 60);
+    EXPECT_LE((got - ref).norm(), 1e-13 * ref.norm()) << "density " << density;
+    EXPECT_EQ((got - got.transpose()).norm(), 0.0);
+  }
+}
+
 }  // namespace
 }  // namespace certigeo::sdp::internal

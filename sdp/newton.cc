@@ -105,11 +105,12 @@ void IpmState::Allocate(const CompiledProblem& cp) {
         sc.team_work.clear();
         if (team && team->size() > 1 && !block.factored_schur &&
             block.coefs.size() >= kTeamSchurMinCoefs) {
-          // The per-entry formula needs k x n panels (k = a coef's distinct columns); only a
-          // coef on the dense path needs n x n.
+          // The per-entry formula needs kk x n panels (kk = a coef's distinct columns, rounded
+          // up to even: AddPsdSchurColumns pads them); only a coef on the dense path needs n x n.
           Eigen::Index rows = 1;
           for (const auto& coef : block.coefs) {
-            rows = std::max<Eigen::Index>(rows, coef.dense_schur ? n : coef.cols.size());
+            const auto cols = static_cast<Eigen::Index>(coef.cols.size());
+            rows = std::max<Eigen::Index>(rows, coef.dense_schur ? n : cols + (cols & 1));
           }
           sc.team_work.assign(2 * static_cast<size_t>(team->size() - 1),
                               Eigen::MatrixXd::Zero(std::min<Eigen::Index>(rows, n), n));

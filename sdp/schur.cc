@@ -98,58 +98,74 @@ void FormDenseProductSmall(const BlockCoef& coef, const double* X, const double*
   }
 }
 
-// sum_j u[j] w[j], added in the order j = 0, 1, ...: the same bits as the plain loop from 0.0
-// (0.0 + x == x except for x = -0.0, which only the sign of a zero dot can tell, and the caller
-// adds the dot into a sum that starts at +0.0).  The products are formed two at a time from
-// 16-byte loads: the dots are only a few terms long, and the scalar loop spent its time on one
-// load per operand and one dependent add more.
-double OrderedDot(const double* u, const double* w, int k) {
-  double d = 0.0;
-  for (int j = 0; j < k; ++j) d += u[j] * w[j];
-  return d;
-}
-
-template <int K>
-double OrderedDot(const double* u, const double* w) {
-#if defined(__SSE2__)
-  if constexpr (K == 1) {
-    return u[0] * w[0];
-  } else {
-    __m128d p = _mm_mul_pd(_mm_loadu_pd(u), _mm_loadu_pd(w));
-    double d = _mm_cvtsd_f64(p) + _mm_cvtsd_f64(_mm_unpackhi_pd(p, p));
-    int j = 2;
-    for (; j + 1 < K; j += 2) {
-      p = _mm_mul_pd(_mm_loadu_pd(u + j), _mm_loadu_pd(w + j));
-      d += _mm_cvtsd_f64(p);
-      d += _mm_cvtsd_f64(_mm_unpackhi_pd(p, p));
-    }
-    if (j < K) d += u[j] * w[j];
-    return d;
-  }
-#else
-  return OrderedDot(u, w, K);
-#endif
-}
-
-// M_pq += <A_p, X A_q Z^-1> for the entrywise coefs p <= q, from the k x n panels xa (X A_q on
-// the columns of A_q) and zc (those rows of Z^-1).  K > 0 fixes k at compile time: the k-term
-// dots are then unrolled (same summation order, so the same result as K = 0).
-template <int K>
-void SparsePairs(const std::vector<BlockCoef>& coefs, size_t q, const double* xa,
-                 const double* zc, int k_runtime, Eigen::MatrixXd* M) {
-  const int k = K > 0 ? K : k_runtime;
-  const int var_q = coefs[q].var;
+// M_pq += <A_p, X A_q Z^-1> for the entrywise coefs p <= q, from the kk x n panels xa (X A_q on
+// the columns of A_q) and zc (those rows of Z^-1): per pair, the sum over the entries (r, c, v)
+// of A_p of v xa(:, r) . zc(:, c).  Plain loops: for odd kk (k = n, no room for padding) and
+// machines without SSE2.
+void SparsePairsScalar(const std::vector<BlockCoef>& coefs, size_t q, const double* xa,
+                       const double* zc, int kk, Eigen::MatrixXd* M) {
   for (size_t p = 0; p <= q; ++p) {
     const BlockCoef& cp = coefs[p];
     if (cp.dense_schur) continue;
     double s = 0.0;
     for (const auto& ep : cp.full) {
-      const double* u = xa + ep.row * k;
-      const double* w = zc + ep.col * k;
-      s += ep.value * (K > 0 ? OrderedDot<K>(u, w) : OrderedDot(u, w, k));
+      const double* u = xa + ep.row * kk;
+      const double* w = zc + ep.col * kk;
+      double d = 0.0;
+      for (int j = 0; j < kk; ++j) d += u[j] * w[j];
+      s += ep.value * d;
     }
-    AddUpper(M, cp.var, var_q, s);
+    AddUpper(M, cp.var, coefs[q].var, s);
   }
+}
+
+// The same for even kk (k rounded up to even, the padding row of both panels zero): the
+// kk-term products are accumulated lane-wise in kk / 2 two-double sums over all the entries
+// of A_p and added up once at the end.  (Summing each dot in order first, then the dots, made
+// a dependent chain of adds per entry; the pairs were 70% of the assembly on rand22.)  KK > 0
+// fixes kk at compile time.
+template <int KK>
+void SparsePairs(const std::vector<BlockCoef>& coefs, size_t q, const double* xa,
+                 const double* zc, int kk_runtime, Eigen::MatrixXd* M) {
+#if defined(__SSE2__)
+  const int kk = KK > 0 ? KK : kk_runtime;
+  const int var_q = coefs[q].var;
+  constexpr int kRegs = KK > 0 ? KK / 2 : 1;
+  for (size_t p = 0; p <= q; ++p) {
+    const BlockCoef& cp = coefs[p];
+    if (cp.dense_schur) continue;
+    __m128d acc[kRegs];
+    for (int r = 0; r < kRegs; ++r) acc[r] = _mm_setzero_pd();
+    __m128d rest = _mm_setzero_pd();  // KK = 0: the pairs past the first
+    // Over the stored triangle: an entry (r, c, v) off the diagonal stands for both (r, c) and
+    // (c, r), v (xa(:, r) . zc(:, c) + xa(:, c) . zc(:, r)); a diagonal one gives the same sum
+    // twice, so it is weighted v / 2 (exact).  Half the entries of `full` and their overhead.
+    for (const auto& ep : cp.upper) {
+      const double* ur = xa + ep.row * kk;
+      const double* wc = zc + ep.col * kk;
+      const double* uc = xa + ep.col * kk;
+      const double* wr = zc + ep.row * kk;
+      const __m128d v = _mm_set1_pd(ep.row == ep.col ? 0.5 * ep.value : ep.value);
+      for (int r = 0; r < kRegs; ++r) {
+        const __m128d t = _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(ur + 2 * r), _mm_loadu_pd(wc + 2 * r)),
+                                     _mm_mul_pd(_mm_loadu_pd(uc + 2 * r), _mm_loadu_pd(wr + 2 * r)));
+        acc[r] = _mm_add_pd(acc[r], _mm_mul_pd(v, t));
+      }
+      if constexpr (KK == 0) {
+        for (int j = 2; j < kk; j += 2) {
+          const __m128d t = _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(ur + j), _mm_loadu_pd(wc + j)),
+                                       _mm_mul_pd(_mm_loadu_pd(uc + j), _mm_loadu_pd(wr + j)));
+          rest = _mm_add_pd(rest, _mm_mul_pd(v, t));
+        }
+      }
+    }
+    __m128d sum = _mm_add_pd(acc[0], rest);
+    for (int r = 1; r < kRegs; ++r) sum = _mm_add_pd(sum, acc[r]);
+    AddUpper(M, cp.var, var_q, _mm_cvtsd_f64(sum) + _mm_cvtsd_f64(_mm_unpackhi_pd(sum, sum)));
+  }
+#else
+  SparsePairsScalar(coefs, q, xa, zc, KK > 0 ? KK : kk_runtime, M);
+#endif
 }
 
 }  // namespace
@@ -193,32 +209,36 @@ void AddPsdSchurColumns(const CompiledBlock& block, const Eigen::MatrixXd& X,
       // (X A_q Zinv)(a, b) = sum_j XA(j, a) Zc(j, b) over the k distinct columns c_j of A_q,
       // with XA(j, a) = (X A_q)(a, c_j) and Zc(j, b) = Zinv(c_j, b); then
       // M_pq = sum_{(a,b,v) in A_p} v XA(:, a) . Zc(:, b): k flops per entry of A_p instead of
-      // nnz(A_q).  Both k x n panels are stored with leading dimension k in the n x n scratch
-      // buffers, so every column is a contiguous k-vector.  Raw arrays: at these sizes
-      // (k <= 2 nnz, often 2-6) Eigen's dynamic-size dot costs more in dispatch than in flops.
-      const int k = static_cast<int>(cq.cols.size());
+      // nnz(A_q).  Both panels are stored with leading dimension kk (k rounded up to even, the
+      // padding row zero) in the n x n scratch buffers, so every column is a contiguous
+      // kk-vector of 16-byte pairs.  Raw arrays: at these sizes (k <= 2 nnz, often 2-6)
+      // Eigen's dynamic-size dot costs more in dispatch than in flops.
       const int n = static_cast<int>(X.rows());
+      const int k = static_cast<int>(cq.cols.size());
+      const int kk = (k & 1) && k < n ? k + 1 : k;  // the buffers hold n x n
       double* xa = work->data();
       double* zc = work2->data();
-      std::fill(xa, xa + static_cast<std::ptrdiff_t>(k) * n, 0.0);
+      std::fill(xa, xa + static_cast<std::ptrdiff_t>(kk) * n, 0.0);
       for (size_t t = 0; t < cq.full.size(); ++t) {
         const auto& e = cq.full[t];
         const double* xcol = X.data() + static_cast<std::ptrdiff_t>(e.row) * n;  // X symmetric
         double* out = xa + cq.col_slot[t];
-        for (int a = 0; a < n; ++a) out[a * k] += e.value * xcol[a];
+        for (int a = 0; a < n; ++a) out[a * kk] += e.value * xcol[a];
       }
       for (int j = 0; j < k; ++j) {
         const double* zcol = Zinv.data() + static_cast<std::ptrdiff_t>(cq.cols[j]) * n;
-        for (int b = 0; b < n; ++b) zc[j + b * k] = zcol[b];
+        for (int b = 0; b < n; ++b) zc[j + b * kk] = zcol[b];
       }
-      switch (k) {
-        case 1: SparsePairs<1>(coefs, q, xa, zc, k, M); break;
-        case 2: SparsePairs<2>(coefs, q, xa, zc, k, M); break;
-        case 3: SparsePairs<3>(coefs, q, xa, zc, k, M); break;
-        case 4: SparsePairs<4>(coefs, q, xa, zc, k, M); break;
-        case 5: SparsePairs<5>(coefs, q, xa, zc, k, M); break;
-        case 6: SparsePairs<6>(coefs, q, xa, zc, k, M); break;
-        default: SparsePairs<0>(coefs, q, xa, zc, k, M); break;
+      if (kk != k) {
+        for (int b = 0; b < n; ++b) zc[k + b * kk] = 0.0;
+      }
+      switch (kk & 1 ? -1 : kk) {
+        case -1: SparsePairsScalar(coefs, q, xa, zc, kk, M); break;
+        case 2: SparsePairs<2>(coefs, q, xa, zc, kk, M); break;
+        case 4: SparsePairs<4>(coefs, q, xa, zc, kk, M); break;
+        case 6: SparsePairs<6>(coefs, q, xa, zc, kk, M); break;
+        case 8: SparsePairs<8>(coefs, q, xa, zc, kk, M); break;
+        default: SparsePairs<0>(coefs, q, xa, zc, kk, M); break;
       }
     }
   }

@@ -20,7 +20,9 @@ void AddPsdSchur(const CompiledBlock& block, const Eigen::MatrixXd& X, const Eig
 /// The part of AddPsdSchur that belongs to coefs [q_begin, q_end): every pair (p, q) of coefs
 /// is formed exactly once, by one of its two members, and written to M(var_p, var_q) (upper
 /// triangle).  So disjoint ranges may run on different threads (each with its own scratch), and
-/// any split adds the same bits to M as AddPsdSchur.
+/// any split adds the same bits to M as AddPsdSchur.  `work` and `work2` hold at least kk x n
+/// doubles each, kk = the most distinct columns of a coef in the range rounded up to even (n for
+/// a coef with dense_schur, at most n in any case): an n x n matrix always does.
 void AddPsdSchurColumns(const CompiledBlock& block, const Eigen::MatrixXd& X,
                         const Eigen::MatrixXd& Zinv, size_t q_begin, size_t q_end,
                         Eigen::MatrixXd* M, Eigen::MatrixXd* work, Eigen::MatrixXd* work2);

@@ -383,13 +383,21 @@ bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s) {
           InverseFromCholeskySmall(sc.LZ.data(), block.cone.dim, sc.Zinv.data());
         } else if (block.cone.dim >= kCholMinDim) {
           if (!InverseFromCholeskyLower(sc.LZ, &sc.Zinv)) return false;
+        } else if (UsesExplicitInverse(block.cone.dim)) {
+          // L^-1 by dtrtri (the step lengths keep it), then Z^-1 = L^-T L^-1 by one dgemm, as
+          // dpotri does it: Eigen's two triangular solves with n right-hand sides took ~3x as
+          // long here (rand22: 8% of a solve).  The upper triangle is mirrored so that Z^-1 is
+          // symmetric bit for bit, whatever the kernel's summation order per tile.
+          if (!InvertLowerTriangular(sc.LZ, &sc.LZinv)) return false;
+          sc.lzinv_valid = true;
+          Gemm(true, false, 1.0, sc.LZinv, sc.LZinv, 0.0, &sc.Zinv);
+          const Eigen::Index n = block.cone.dim;
+          for (Eigen::Index j = 0; j < n; ++j) {
+            for (Eigen::Index i = j + 1; i < n; ++i) sc.Zinv(i, j) = sc.Zinv(j, i);
+          }
         } else {
           sc.Zinv.setIdentity();
           sc.LZ.triangularView<Eigen::Lower>().solveInPlace(sc.Zinv);
-          if (UsesExplicitInverse(block.cone.dim)) {
-            sc.LZinv = sc.Zinv;  // L^-1, kept for the step lengths
-            sc.lzinv_valid = true;
-          }
           sc.LZ.triangularView<Eigen::Lower>().transpose().solveInPlace(sc.Zinv);
         }
         if (block.factored_schur) {

@@ -359,4 +359,51 @@ void TridiagonalizePair(int n, const double* A0, const double* A1, double* d0, d
   d1[n - 1] = a[at(n - 1, n - 1) + 1];
 }
 
+void CholeskyLowerPair(int n, const double* A0, const double* D0, const double* A1,
+                       const double* D1, double cap, double* L0, double* L1, bool* ok0, bool* ok1,
+                       double* work) {
+  const std::ptrdiff_t ld = 2 * static_cast<std::ptrdiff_t>(n);
+  auto at = [ld](int r, int c) { return ld * c + 2 * r; };
+  double* a = work;
+  for (int c = 0; c < n; ++c) {
+    for (int r = c; r < n; ++r) {
+      const std::ptrdiff_t k = static_cast<std::ptrdiff_t>(c) * n + r;
+      a[at(r, c)] = D0 ? A0[k] + cap * D0[k] : A0[k];
+      a[at(r, c) + 1] = D1 ? A1[k] + cap * D1[k] : A1[k];
+    }
+  }
+  const Lanes zero = Splat(0.0), one = Splat(1.0);
+  bool good0 = true, good1 = true;
+  for (int j = 0; j < n && (good0 || good1); ++j) {
+    const Lanes d = Load(a + at(j, j));
+    const Mask positive = Greater(d, zero);  // false for NaN
+    good0 = good0 && Lane(positive, 0);
+    good1 = good1 && Lane(positive, 1);
+    // A failed lane goes on with pivot 1: its numbers are never read, and stay finite.
+    const Lanes l = Sqrt(Select(positive, d, one));
+    Store(a + at(j, j), l);
+    const Lanes inv = Div(one, l);
+    for (int i = j + 1; i < n; ++i) Store(a + at(i, j), Mul(Load(a + at(i, j)), inv));
+    for (int k = j + 1; k < n; ++k) {
+      const Lanes lkj = Load(a + at(k, j));
+      double* col = a + at(0, k);
+      const double* lj = a + at(0, j);
+      for (int i = k; i < n; ++i) {
+        Store(col + 2 * i, Sub(Load(col + 2 * i), Mul(Load(lj + 2 * i), lkj)));
+      }
+    }
+  }
+  *ok0 = good0;
+  *ok1 = good1;
+  double* out[2] = {good0 ? L0 : nullptr, good1 ? L1 : nullptr};
+  for (int lane = 0; lane < 2; ++lane) {
+    double* L = out[lane];
+    if (!L) continue;
+    for (int c = 0; c < n; ++c) {
+      for (int r = 0; r < c; ++r) L[static_cast<std::ptrdiff_t>(c) * n + r] = 0.0;
+      for (int r = c; r < n; ++r) L[static_cast<std::ptrdiff_t>(c) * n + r] = a[at(r, c) + lane];
+    }
+  }
+}
+
 }  // namespace certigeo::sdp::internal

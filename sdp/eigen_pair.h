@@ -26,4 +26,14 @@ void TridiagonalizePair(int n, const double* A0, const double* A1, double* d0, d
 void SmallestEigenvalueTridiagonalPair(int n, const double* d0, double* e0, const double* d1,
                                        double* e1, double* l0, double* l1);
 
+/// Lower Cholesky factors of A0 + cap D0 and A1 + cap D1 (symmetric n x n, column-major,
+/// lower triangles read; D0 and D1 may be null for cap 0) in one pass, right-looking, both
+/// lanes at once.  *ok0 and *ok1 tell which are numerically positive definite (every pivot
+/// > 0).  When L0 / L1 is not null and that side succeeded, it receives the factor with a zero
+/// strict upper triangle.  `work` holds 2 n^2 doubles.  The pass stops as soon as both sides
+/// have failed.
+void CholeskyLowerPair(int n, const double* A0, const double* D0, const double* A1,
+                       const double* D1, double cap, double* L0, double* L1, bool* ok0, bool* ok1,
+                       double* work);
+
 }  // namespace certigeo::sdp::internal

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "sdp/dense_la.h"
+#include "sdp/eigen_pair.h"
 #include "sdp/ipm_state.h"
 #include "sdp/lanczos.h"
 #include "sdp/schur.h"
@@ -68,6 +69,10 @@ namespace {
 // PSD orders whose step-length congruences use an explicit L^-1 (FormCongruence); smaller
 // blocks use triangular solves, larger ones LAPACK's dsygst.
 constexpr bool UsesExplicitInverse(int n) { return n >= kBlasMinDim && n < kEigMinDim; }
+// Blocks of these orders factor X and Z (and the step lengths' cap tests X + a dX, Z + a dZ)
+// in one two-lane pass (CholeskyLowerPair, eigen_pair.h): about the cost of one factor.  Their
+// SmallEigWorkspace holds the pair scratch.
+constexpr bool UsesPairCholesky(int n) { return n >= kTridiagLaguerreMinDim && n < kCholMinDim; }
 
 }  // namespace
 
@@ -377,7 +382,15 @@ bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s) {
     const Eigen::MatrixXd& Z = s->Z.blocks[k];
     switch (block.cone.kind) {
       case ConeKind::PSD: {
-        if (!CholeskyLower(X, &sc.LX) || !CholeskyLower(Z, &sc.LZ)) return false;
+        if (UsesPairCholesky(block.cone.dim)) {
+          bool x_ok = false, z_ok = false;
+          CholeskyLowerPair(block.cone.dim, X.data(), nullptr, Z.data(), nullptr, 0.0,
+                            sc.LX.data(), sc.LZ.data(), &x_ok, &z_ok,
+                            sc.small_eig.pair_work.data());
+          if (!x_ok || !z_ok) return false;
+        } else if (!CholeskyLower(X, &sc.LX) || !CholeskyLower(Z, &sc.LZ)) {
+          return false;
+        }
         sc.lxinv_valid = sc.lzinv_valid = false;
         if (block.cone.dim <= kSmallInverseDim) {
           InverseFromCholeskySmall(sc.LZ.data(), block.cone.dim, sc.Zinv.data());
@@ -1054,8 +1067,15 @@ void MaxSteps(const CompiledProblem& cp, IpmState* s, const BlockMatrix& dX, con
     auto& sc = s->scaling[k];
     switch (block.cone.kind) {
       case ConeKind::PSD: {
-        const bool x_cap = allows_cap(s->X.blocks[k], dX.blocks[k], &sc, &sc.work1);
-        const bool z_cap = allows_cap(s->Z.blocks[k], dZ.blocks[k], &sc, &sc.work2);
+        bool x_cap = false, z_cap = false;
+        if (cap > 0.0 && UsesPairCholesky(block.cone.dim)) {  // both tests in one pass
+          CholeskyLowerPair(block.cone.dim, s->X.blocks[k].data(), dX.blocks[k].data(),
+                            s->Z.blocks[k].data(), dZ.blocks[k].data(), cap, nullptr, nullptr,
+                            &x_cap, &z_cap, sc.small_eig.pair_work.data());
+        } else {
+          x_cap = allows_cap(s->X.blocks[k], dX.blocks[k], &sc, &sc.work1);
+          z_cap = allows_cap(s->Z.blocks[k], dZ.blocks[k], &sc, &sc.work2);
+        }
         if (x_cap) ax = std::min(ax, cap);
         if (z_cap) az = std::min(az, cap);
         if (block.cone.dim >= kEigMinDim) {

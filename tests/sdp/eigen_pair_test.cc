@@ -176,5 +176,52 @@ TEST(SmallestEigenvaluesFormed, PairIsTheSingleResult) {
   }
 }
 
+// The two-lane Cholesky behind the X / Z factors and the step lengths' cap tests (orders
+// 20-39): each lane's factor reproduces its matrix, and each lane's verdict is its own (an
+// indefinite or NaN side must not fail or pass the other).
+TEST(CholeskyLowerPair, FactorsAndVerdictsPerLane) {
+  std::mt19937_64 rng = TestRng();
+  for (int trial = 0; trial < 120; ++trial) {
+    const int n = 1 + trial % 39;
+    const Eigen::MatrixXd V0 = certigeo::sdp::testing::RandomSpd(rng, n, 0.1);
+    const Eigen::MatrixXd V1 = certigeo::sdp::testing::RandomSpd(rng, n, 1.0);
+    const Eigen::MatrixXd D0 = RandomSymmetric(rng, n), D1 = RandomSymmetric(rng, n);
+    const double cap = trial % 3 == 0 ? 0.0 : 0.05 * (trial % 7);
+    // 1: a NaN in lane 1; 2: lane 0 indefinite before the cap term; else as drawn (the cap
+    // term makes some of them indefinite too).
+    const int kind = trial % 4;
+    Eigen::MatrixXd W1 = V1;
+    if (kind == 1) W1(n - 1, 0) = W1(0, n - 1) = std::numeric_limits<double>::quiet_NaN();
+    Eigen::MatrixXd W0 = V0;
+    if (kind == 2) W0(n / 2, n / 2) = -1.0;
+    const Eigen::MatrixXd A0 = W0 + cap * D0, A1 = W1 + cap * D1;
+    Eigen::MatrixXd L0 = Eigen::MatrixXd::Constant(n, n, 7.0), L1 = L0;
+    std::vector<double> work(2 * n * n);
+    bool ok0 = false, ok1 = false;
+    CholeskyLowerPair(n, W0.data(), cap > 0.0 ? D0.data() : nullptr, W1.data(),
+                      cap > 0.0 ? D1.data() : nullptr, cap, L0.data(), L1.data(), &ok0, &ok1,
+                      work.data());
+    const Eigen::LLT<Eigen::MatrixXd> ref0(A0), ref1(A1);
+    const bool pd0 = ref0.info() == Eigen::Success;
+    const bool pd1 = ref1.info() == Eigen::Success && A1.allFinite();
+    EXPECT_EQ(ok0, pd0) << "trial " << trial;
+    EXPECT_EQ(ok1, pd1) << "trial " << trial;
+    if (ok0) {
+      EXPECT_LE((L0 * L0.transpose() - A0).norm(), 64.0 * n * kEps * A0.norm()) << "trial " << trial;
+      EXPECT_EQ(Eigen::MatrixXd(L0.triangularView<Eigen::StrictlyUpper>()).norm(), 0.0);
+    }
+    if (ok1) {
+      EXPECT_LE((L1 * L1.transpose() - A1).norm(), 64.0 * n * kEps * A1.norm()) << "trial " << trial;
+    }
+    // Verdicts alone (no factors written), as the cap tests call it.
+    bool v0 = !ok0, v1 = !ok1;
+    CholeskyLowerPair(n, W0.data(), cap > 0.0 ? D0.data() : nullptr, W1.data(),
+                      cap > 0.0 ? D1.data() : nullptr, cap, nullptr, nullptr, &v0, &v1,
+                      work.data());
+    EXPECT_EQ(v0, ok0);
+    EXPECT_EQ(v1, ok1);
+  }
+}
+
 }  // namespace
 }  // namespace certigeo::sdp::internal

@@ -134,9 +134,8 @@ void Gemv(bool trans_a, int m, int n, double alpha, const double* A, int lda, co
   dgemv_(&ta, &m, &n, &alpha, A, &lda, x, &inc, &beta, y, &inc);
 }
 
-void TrmmLower(bool left, int m, int n, const double* L, int ldl, double* B, int ldb,
-               bool transpose) {
-  const char side = left ? 'L' : 'R', uplo = 'L', trans = transpose ? 'T' : 'N', diag = 'N';
+void TrmmLower(bool left, int m, int n, const double* L, int ldl, double* B, int ldb) {
+  const char side = left ? 'L' : 'R', uplo = 'L', trans = 'N', diag = 'N';
   const double one = 1.0;
   dtrmm_(&side, &uplo, &trans, &diag, &m, &n, &one, L, &ldl, B, &ldb);
 }

@@ -58,10 +58,8 @@ void Gemv(bool trans_a, int m, int n, double alpha, const double* A, int lda, co
           double beta, double* y);
 
 /// B (m x n, leading dimension ldb) = L B (left) or B L (right) for the lower triangular L
-/// (order m or n, leading dimension ldl; its strict upper part is not read), in place (dtrmm);
-/// with `transpose`, L' instead of L.
-void TrmmLower(bool left, int m, int n, const double* L, int ldl, double* B, int ldb,
-               bool transpose = false);
+/// (order m or n, leading dimension ldl; its strict upper part is not read), in place (dtrmm).
+void TrmmLower(bool left, int m, int n, const double* L, int ldl, double* B, int ldb);
 
 /// Upper triangle of C (n x n, leading dimension ldc) = alpha A' A + beta C for A k x n (dsyrk).
 void SyrkUpperTrans(int n, int k, double alpha, const double* A, int lda, double beta, double* C,

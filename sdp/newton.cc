@@ -1014,13 +1014,12 @@ void SolveNewton(const CompiledProblem& cp, IpmState* s, Eigen::VectorXd* dy, Bl
 
 namespace {
 
-// S = L^-1 D L^-T (lower triangle used).  For UsesExplicitInverse orders: two triangular
-// products (dtrmm, in place) with an explicit L^-1 (formed once per factor and iterate, shared
-// by the predictor's and the corrector's step) instead of two triangular solves with n
-// right-hand sides, which at these orders cost 4x as much (rand22: 3.3 against 0.8 us per
-// congruence with two dgemm; two dtrmm take half the flops and 8% less time than those).
+// S = L^-1 D L^-T (lower triangle used).  For UsesExplicitInverse orders: two dgemm products
+// with an explicit L^-1 (formed once per factor and iterate, shared by the predictor's and the
+// corrector's step) instead of two triangular solves with n right-hand sides, which at these
+// orders cost 4x the products (rand22: 3.3 against 0.8 us per congruence).
 void FormCongruence(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D, Eigen::MatrixXd* Linv,
-                    bool* linv_valid, Eigen::MatrixXd* S) {
+                    bool* linv_valid, Eigen::MatrixXd* tmp, Eigen::MatrixXd* S) {
   if (!UsesExplicitInverse(static_cast<int>(L.rows()))) {
     FormCongruenceSmall(L, D, S);
     return;
@@ -1032,10 +1031,8 @@ void FormCongruence(const Eigen::MatrixXd& L, const Eigen::MatrixXd& D, Eigen::M
     }
     *linv_valid = true;
   }
-  *S = D;
-  const int n = static_cast<int>(L.rows());
-  TrmmLower(true, n, n, Linv->data(), n, S->data(), n);
-  TrmmLower(false, n, n, Linv->data(), n, S->data(), n, /*transpose=*/true);
+  Gemm(false, false, 1.0, *Linv, D, 0.0, tmp);
+  Gemm(false, true, 1.0, *tmp, *Linv, 0.0, S);
 }
 
 double StepFromEigenvalue(double lmin) {
@@ -1098,13 +1095,13 @@ void MaxSteps(const CompiledProblem& cp, IpmState* s, const BlockMatrix& dX, con
           double lo = 0.0, hi = 0.0;
           sc.step_lo_x = sc.step_lo_z = kInfStep;  // a capped side needs no eigenvalue
           if (!x_cap) {
-            FormCongruence(sc.LX, dX.blocks[k], &sc.LXinv, &sc.lxinv_valid, &sc.work1);
+            FormCongruence(sc.LX, dX.blocks[k], &sc.LXinv, &sc.lxinv_valid, &sc.work3, &sc.work1);
             CongruenceBounds(sc.work1, &lo, &hi);
             sc.step_lo_x = StepFromEigenvalue(lo);
             ax = std::min(ax, StepFromEigenvalue(hi));
           }
           if (!z_cap) {
-            FormCongruence(sc.LZ, dZ.blocks[k], &sc.LZinv, &sc.lzinv_valid, &sc.work2);
+            FormCongruence(sc.LZ, dZ.blocks[k], &sc.LZinv, &sc.lzinv_valid, &sc.work3, &sc.work2);
             CongruenceBounds(sc.work2, &lo, &hi);
             sc.step_lo_z = StepFromEigenvalue(lo);
             az = std::min(az, StepFromEigenvalue(hi));

@@ -38,7 +38,7 @@ class LaguerreLane {
   // Before a sweep: true, with the eigenvalue in *lambda, when the bracket has closed.
   bool Closed(double* lambda) {
     tol_ = 4.0 * kEps * std::max(std::abs(lo_), std::abs(hi_)) + abstol_;
-    if (hi_ - lo_ > tol_) return false;
+    if (!(hi_ - lo_ <= tol_)) return false;
     *lambda = Midpoint();
     return true;
   }

@@ -39,7 +39,9 @@ constexpr int kTridiagLaguerreMinDim = 20;
 /// Scratch of the small-block step lengths, sized once for order n.
 struct SmallEigWorkspace {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;     // n < kTridiagLaguerreMinDim
-  Eigen::VectorXd d, e, d1, e1, pair_work;                // n >= kTridiagLaguerreMinDim
+  // n >= kTridiagLaguerreMinDim: the two tridiagonals, and the scratch of the two-lane
+  // kernels (2 n^2 + 2 n; newton.cc's pair Cholesky uses it too).
+  Eigen::VectorXd d, e, d1, e1, pair_work;
   bool use_tri = false;
   void Allocate(int order);
 };

@@ -73,6 +73,7 @@ constexpr bool UsesExplicitInverse(int n) { return n >= kBlasMinDim && n < kEigM
 // in one two-lane pass (CholeskyLowerPair, eigen_pair.h): about the cost of one factor.  Their
 // SmallEigWorkspace holds the pair scratch.
 constexpr bool UsesPairCholesky(int n) { return n >= kTridiagLaguerreMinDim && n < kCholMinDim; }
+static_assert(kCholMinDim <= kEigMinDim, "pair Cholesky orders must have a SmallEigWorkspace");
 
 }  // namespace
 

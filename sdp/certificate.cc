@@ -271,10 +271,8 @@ bool RepairEqualities(const ConicProblem& p, const BlockMatrix& X, const Eigen::
   // Few constraints: a dense LDL' of the Gram matrix, which costs less than the sparse
   // factorization's ordering alone (rand22, 43 constraints: ~3 of its ~30 us of certificate).
   constexpr int kDenseRepairMaxVars = 100;
-  const bool dense_gram = internal::GramIsDense(p);
-  if (dense_gram || m <= kDenseRepairMaxVars) {
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(dense_gram ? internal::DenseGram(p)
-                                                       : internal::SparseGram(p));
+  if (m <= kDenseRepairMaxVars || internal::GramIsDense(p)) {
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(internal::GramMatrix(p));
     if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
     w = ldlt.solve(-r);
   } else {

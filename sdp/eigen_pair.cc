@@ -191,6 +191,21 @@ bool Lane(Mask m, int k) { return m.m[k]; }
 Lanes Select(Mask m, Lanes a, Lanes b) { return {{m.m[0] ? a.v[0] : b.v[0], m.m[1] ? a.v[1] : b.v[1]}}; }
 #endif
 
+// The lower triangles of A0 + cap D0 and A1 + cap D1 (D0, D1 may be null) side by side, A(r, c)
+// of both at a[2 n c + 2 r] (lane 0) and the next double (lane 1): the layout of the two-lane
+// kernels below.
+void InterleaveLower(int n, const double* A0, const double* D0, const double* A1,
+                     const double* D1, double cap, double* a) {
+  for (int c = 0; c < n; ++c) {
+    for (int r = c; r < n; ++r) {
+      const std::ptrdiff_t k = static_cast<std::ptrdiff_t>(c) * n + r;
+      double* out = a + 2 * k;
+      out[0] = D0 ? A0[k] + cap * D0[k] : A0[k];
+      out[1] = D1 ? A1[k] + cap * D1[k] : A1[k];
+    }
+  }
+}
+
 }  // namespace
 
 double SmallestEigenvalueTridiagonal(int n, const double* d, double* e) {
@@ -269,18 +284,11 @@ void SmallestEigenvalueTridiagonalPair(int n, const double* d0, double* e0, cons
 void TridiagonalizePair(int n, const double* A0, const double* A1, double* d0, double* e0,
                         double* d1, double* e1, double* work) {
   if (n <= 0) return;
-  // A(r, c) of both matrices side by side: lane 0 from A0, lane 1 from A1; lower triangle.
   double* a = work;
   double* w = work + 2 * static_cast<std::ptrdiff_t>(n) * n;
   const std::ptrdiff_t ld = 2 * static_cast<std::ptrdiff_t>(n);
   auto at = [ld](int r, int c) { return ld * c + 2 * r; };
-  for (int c = 0; c < n; ++c) {
-    for (int r = c; r < n; ++r) {
-      const std::ptrdiff_t k = static_cast<std::ptrdiff_t>(c) * n + r;
-      a[at(r, c)] = A0[k];
-      a[at(r, c) + 1] = A1[k];
-    }
-  }
+  InterleaveLower(n, A0, nullptr, A1, nullptr, 0.0, a);
   const Lanes zero = Splat(0.0), one = Splat(1.0);
   const Lanes tiny = Splat(std::numeric_limits<double>::min());
   for (int i = 0; i + 1 < n; ++i) {
@@ -365,13 +373,7 @@ void CholeskyLowerPair(int n, const double* A0, const double* D0, const double* 
   const std::ptrdiff_t ld = 2 * static_cast<std::ptrdiff_t>(n);
   auto at = [ld](int r, int c) { return ld * c + 2 * r; };
   double* a = work;
-  for (int c = 0; c < n; ++c) {
-    for (int r = c; r < n; ++r) {
-      const std::ptrdiff_t k = static_cast<std::ptrdiff_t>(c) * n + r;
-      a[at(r, c)] = D0 ? A0[k] + cap * D0[k] : A0[k];
-      a[at(r, c) + 1] = D1 ? A1[k] + cap * D1[k] : A1[k];
-    }
-  }
+  InterleaveLower(n, A0, D0, A1, D1, cap, a);
   const Lanes zero = Splat(0.0), one = Splat(1.0);
   bool good0 = true, good1 = true;
   for (int j = 0; j < n && (good0 || good1); ++j) {
@@ -379,7 +381,7 @@ void CholeskyLowerPair(int n, const double* A0, const double* D0, const double* 
     const Mask positive = Greater(d, zero);  // false for NaN
     good0 = good0 && Lane(positive, 0);
     good1 = good1 && Lane(positive, 1);
-    // A failed lane goes on with pivot 1: its numbers are never read, and stay finite.
+    // A failed lane goes on with pivot 1 (no sqrt of a negative); its numbers are never read.
     const Lanes l = Sqrt(Select(positive, d, one));
     Store(a + at(j, j), l);
     const Lanes inv = Div(one, l);

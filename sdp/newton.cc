@@ -399,9 +399,9 @@ bool FactorNewtonSystem(const CompiledProblem& cp, IpmState* s) {
           if (!InverseFromCholeskyLower(sc.LZ, &sc.Zinv)) return false;
         } else if (UsesExplicitInverse(block.cone.dim)) {
           // L^-1 by dtrtri (the step lengths keep it), then Z^-1 = L^-T L^-1 by one dgemm, as
-          // dpotri does it: Eigen's two triangular solves with n right-hand sides took ~3x as
-          // long here (rand22: 8% of a solve).  The upper triangle is mirrored so that Z^-1 is
-          // symmetric bit for bit, whatever the kernel's summation order per tile.
+          // dpotri does it, instead of Eigen's two triangular solves with n right-hand sides
+          // (8% of rand22's solve in perf; this path: A/B 0.98).  The upper triangle is mirrored
+          // so that Z^-1 is symmetric bit for bit, whatever the kernel's summation order per tile.
           if (!InvertLowerTriangular(sc.LZ, &sc.LZinv)) return false;
           sc.lzinv_valid = true;
           Gemm(true, false, 1.0, sc.LZinv, sc.LZinv, 0.0, &sc.Zinv);

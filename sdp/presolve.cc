@@ -13,12 +13,7 @@ bool FindIndependentConstraints(const ConicProblem& problem, std::vector<int>* k
   const int m = problem.num_vars();
   const long dim = SvecDimension(problem.cones);
   if (m == 0 || (m > kPresolveMaxVars && m <= dim) || m > kPresolveMaxDependentVars) return false;
-  Eigen::MatrixXd G;
-  if (GramIsDense(problem)) {
-    G = DenseGram(problem);
-  } else {
-    G = SparseGram(problem);
-  }
+  Eigen::MatrixXd G = GramMatrix(problem);
   // Pivoted Cholesky, G(piv, piv) = L L': stop when the largest remaining pivot is negligible.
   std::vector<int> piv(m);
   for (int i = 0; i < m; ++i) piv[i] = i;

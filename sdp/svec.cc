@@ -91,6 +91,10 @@ Eigen::MatrixXd DenseGram(const ConicProblem& p) {
   return G;
 }
 
+Eigen::MatrixXd GramMatrix(const ConicProblem& p) {
+  return GramIsDense(p) ? DenseGram(p) : SparseGram(p);
+}
+
 Eigen::MatrixXd SparseGram(const ConicProblem& p) {
   const int m = p.num_vars();
   const long dim = SvecDimension(p.cones);

@@ -29,6 +29,10 @@ bool GramIsDense(const ConicProblem& p);
 /// problem's entries, then Eigen's product (small S) or one dsyrk.
 Eigen::MatrixXd DenseGram(const ConicProblem& p);
 
+/// S S' as a dense symmetric matrix (both triangles): DenseGram when GramIsDense, else
+/// SparseGram.
+Eigen::MatrixXd GramMatrix(const ConicProblem& p);
+
 /// S S' as a dense symmetric matrix (both triangles) for a sparse S: the same products as the
 /// sparse product S S', summed position by position (m^2 doubles of memory, no sparse matrix).
 Eigen::MatrixXd SparseGram(const ConicProblem& p);
